@@ -1,0 +1,429 @@
+//! The paper's five claims (SPEC §6), checked against our runs of its three loops.
+//!
+//! Each claim is split into checks with explicit criteria. Words like "about", "far larger"
+//! and "barely change" need numbers; the thresholds below are ours, fixed before looking at
+//! the results and stated with every check so that a reader can apply their own:
+//!
+//! * "about x": within a factor [`ABOUT`] of x;
+//! * "far larger / far below": at least [`FAR`] times;
+//! * "close": within a factor [`FAR`];
+//! * "quickly": the estimation error enters and stays in its band within [`QUICK`] s;
+//! * "accurately": the steady-state estimation error stays within the estimation band;
+//! * "similar" controls: RMS of their difference at most [`SIMILAR`] of the RMS control;
+//! * "smooth": a chattering index (below) of at most [`SMOOTH`];
+//! * "barely change" vs "grow": a case-2/case-1 ratio below vs above [`GROWTH`].
+//!
+//! The chattering index of a control channel is its total variation over the steady-state
+//! window divided by that of a sinusoid with the same range at the fastest frequency of the
+//! reference and disturbance, `range · W · ω_max / π`: about 1 or less for a signal that only
+//! follows its inputs, ≫ 1 for chattering.
+//!
+//! Where our computation contradicts the paper the check fails and says by how much; nothing
+//! here is tuned to make a claim pass.
+
+use crate::config::Scenario;
+use crate::control::{Compensation, ControllerConfig};
+use crate::disturbance::DisturbanceSignal;
+use crate::metrics::LoopMetrics;
+use crate::{SimOptions, Simulation, DOF};
+use serde::{Deserialize, Serialize};
+
+pub const ABOUT: f64 = 3.0;
+pub const FAR: f64 = 10.0;
+pub const QUICK: f64 = 2.0;
+pub const SIMILAR: f64 = 0.1;
+pub const SMOOTH: f64 = 2.0;
+pub const GROWTH: f64 = 1.5;
+
+/// The paper's figure for claim 2: the comparison controller's largest steady-state errors
+/// in case 1 (m, m, rad).
+pub const PAPER_TRADITIONAL_MAX_ERR: [f64; 3] = [3e-3, 3e-3, 2e-2];
+/// The paper's figure for claim 3: the FTDO's steady-state estimation error (N, N, N·m).
+pub const PAPER_FTDO_ERR: f64 = 4e-5;
+
+pub const FTDO_LOOP: &str = "proposed_ftdo";
+pub const HGDO_LOOP: &str = "proposed_hgdo";
+pub const TRADITIONAL_LOOP: &str = "traditional_bsmc";
+
+/// One number behind a check.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+pub struct Figure {
+    pub label: String,
+    /// Null where the quantity does not exist (e.g. a band never entered).
+    pub value: Option<f64>,
+    pub unit: String,
+}
+
+/// One checkable part of a claim.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+pub struct Check {
+    pub description: String,
+    pub criterion: String,
+    pub figures: Vec<Figure>,
+    /// Null when the check does not apply to this case.
+    pub pass: Option<bool>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+pub struct Claim {
+    pub number: u8,
+    pub statement: String,
+    pub checks: Vec<Check>,
+    /// Every applicable check passed.
+    pub pass: bool,
+}
+
+/// The claims check of one case.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+pub struct ClaimsReport {
+    /// The case claims 1–4 were evaluated on (claim 5 always compares case 2 with case 1).
+    pub case: u8,
+    /// The reading of eq 20 that ran (SPEC 7.4).
+    pub compensation: Compensation,
+    /// Metrics of the three loops in case 1 and case 2.
+    pub case1: Vec<LoopMetrics>,
+    pub case2: Vec<LoopMetrics>,
+    pub claims: Vec<Claim>,
+}
+
+fn fig(label: impl Into<String>, value: Option<f64>, unit: &str) -> Figure {
+    Figure { label: label.into(), value, unit: unit.into() }
+}
+
+const TRACK_UNIT: [&str; 3] = ["m", "m", "rad"];
+const EST_UNIT: [&str; 3] = ["N", "N", "N·m"];
+
+/// The paper's case with the chosen compensation reading.
+pub fn case_scenario(case: u8, compensation: Compensation) -> Scenario {
+    let mut s = Scenario::paper_case(case);
+    for l in &mut s.loops {
+        if let ControllerConfig::Proposed(g) = &mut l.controller {
+            g.compensation = compensation;
+        }
+    }
+    s
+}
+
+/// Runs both cases and evaluates the claims; claims 1–4 on `case`'s runs.
+pub fn check(case: u8, compensation: Compensation) -> ClaimsReport {
+    let mut sims: Vec<Simulation> = [1u8, 2]
+        .iter()
+        .map(|&c| {
+            let opts = SimOptions { record: c == case };
+            Simulation::with_options(case_scenario(c, compensation), opts).expect("presets are valid")
+        })
+        .collect();
+    for s in &mut sims {
+        s.run();
+    }
+    evaluate(case, compensation, &sims[0], &sims[1])
+}
+
+fn get<'a>(m: &'a [LoopMetrics], id: &str) -> &'a LoopMetrics {
+    m.iter().find(|l| l.id == id).expect("paper loops present")
+}
+
+/// RMS of `a − b` over the samples in `[t0, ∞)`, relative to the RMS of `b`, per DOF.
+fn relative_rms_difference(sim: &Simulation, a: &str, b: &str, t0: f64) -> [Option<f64>; 3] {
+    let (Some(ra), Some(rb)) = (sim.get(a).and_then(|l| l.recorder()), sim.get(b).and_then(|l| l.recorder())) else {
+        return [None; 3];
+    };
+    let t = ra.channel("t").unwrap();
+    ["tau_u", "tau_v", "tau_r"].map(|ch| {
+        let (xa, xb) = (ra.channel(ch).unwrap(), rb.channel(ch).unwrap());
+        let n = xa.len().min(xb.len());
+        let (mut d2, mut b2, mut count) = (0.0, 0.0, 0);
+        for i in 0..n {
+            if t[i] >= t0 {
+                d2 += (xa[i] - xb[i]) * (xa[i] - xb[i]);
+                b2 += xb[i] * xb[i];
+                count += 1;
+            }
+        }
+        (count > 0 && b2 > 0.0).then(|| (d2 / b2).sqrt())
+    })
+}
+
+/// The chattering index of each control channel (see the module docs).
+pub fn chattering_index(m: &LoopMetrics, omega_max: f64) -> [Option<f64>; 3] {
+    let w = m.window[1] - m.window[0];
+    match (m.tau_total_variation_ss, m.tau_range_ss) {
+        (Some(tv), Some(range)) => [0, 1, 2].map(|i| {
+            let scale = range[i] * w * omega_max / std::f64::consts::PI;
+            (scale > 0.0).then(|| tv[i] / scale)
+        }),
+        _ => [None; 3],
+    }
+}
+
+fn all_pass(checks: &[Check]) -> bool {
+    checks.iter().all(|c| c.pass != Some(false))
+}
+
+/// Evaluates the five claims from finished runs of case 1 and case 2.
+pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2: &Simulation) -> ClaimsReport {
+    let m1 = case1.metrics();
+    let m2 = case2.metrics();
+    let (sim, m) = if case == 2 { (case2, &m2) } else { (case1, &m1) };
+    let ftdo = get(m, FTDO_LOOP);
+    let hgdo = get(m, HGDO_LOOP);
+    let trad = get(m, TRADITIONAL_LOOP);
+    let mut claims = Vec::new();
+    let on = format!("case {case}");
+
+    // Claim 1
+    let mut c1 = Vec::new();
+    {
+        let mut figures = Vec::new();
+        let mut pass = true;
+        for i in 0..3 {
+            let (p, t) = (ftdo.settle_time[i], trad.settle_time[i]);
+            figures.push(fig(format!("proposed+FTDO {} settle", DOF[i]), p, "s"));
+            figures.push(fig(format!("traditional {} settle", DOF[i]), t, "s"));
+            pass &= match (p, t) {
+                (Some(p), Some(t)) => p < t,
+                (Some(_), None) => true,
+                _ => false,
+            };
+        }
+        c1.push(Check {
+            description: format!("time for |η_e| to enter and stay within {} (m, m, rad), {on}", ftdo_band(case1)),
+            criterion: "proposed + FTDO settles earlier than traditional BSMC in every DOF".into(),
+            figures,
+            pass: Some(pass),
+        });
+        let mut figures = Vec::new();
+        let mut pass = true;
+        for i in 0..3 {
+            figures.push(fig(format!("proposed+FTDO {} ITAE", DOF[i]), Some(ftdo.itae[i]), &format!("{}·s²", TRACK_UNIT[i])));
+            figures.push(fig(format!("traditional {} ITAE", DOF[i]), Some(trad.itae[i]), &format!("{}·s²", TRACK_UNIT[i])));
+            pass &= ftdo.itae[i] < trad.itae[i];
+        }
+        c1.push(Check {
+            description: format!("time-weighted error ∫t|η_e|dt, {on}"),
+            criterion: "proposed + FTDO smaller in every DOF".into(),
+            figures,
+            pass: Some(pass),
+        });
+    }
+    claims.push(Claim {
+        number: 1,
+        statement: "Case 1: the proposed controller reaches the reference trajectory faster than the comparison.".into(),
+        pass: all_pass(&c1),
+        checks: c1,
+    });
+
+    // Claim 2
+    let mut c2 = Vec::new();
+    {
+        let te = trad.max_abs_error_ss;
+        let pe = ftdo.max_abs_error_ss;
+        let mut figures = Vec::new();
+        let mut pass = case == 1 && te.is_some();
+        for i in 0..3 {
+            let v = te.map(|e| e[i]);
+            figures.push(fig(format!("traditional max |e_{}|", ["x", "y", "ψ"][i]), v, TRACK_UNIT[i]));
+            figures.push(fig(format!("paper {}", ["x", "y", "ψ"][i]), Some(PAPER_TRADITIONAL_MAX_ERR[i]), TRACK_UNIT[i]));
+            if let Some(v) = v {
+                let r = v / PAPER_TRADITIONAL_MAX_ERR[i];
+                pass &= (1.0 / ABOUT..=ABOUT).contains(&r);
+            }
+        }
+        c2.push(Check {
+            description: format!("traditional BSMC's largest steady-state errors, {on}"),
+            criterion: format!("within ×{ABOUT} of the paper's 3e-3 m, 3e-3 m, 2e-2 rad (the paper quotes them for case 1 only)"),
+            figures,
+            pass: if case == 1 { Some(pass) } else { None },
+        });
+        let mut figures = Vec::new();
+        let mut pass = te.is_some() && pe.is_some();
+        for i in 0..3 {
+            let (t, p) = (te.map(|e| e[i]), pe.map(|e| e[i]));
+            figures.push(fig(format!("proposed+FTDO max |e_{}|", ["x", "y", "ψ"][i]), p, TRACK_UNIT[i]));
+            let ratio = t.zip(p).map(|(t, p)| t / p);
+            figures.push(fig(format!("ratio traditional/proposed {}", DOF[i]), ratio, "×"));
+            pass &= ratio.is_some_and(|r| r >= FAR);
+        }
+        c2.push(Check {
+            description: format!("largest steady-state tracking errors, traditional vs proposed + FTDO, {on}"),
+            criterion: format!("traditional at least ×{FAR} larger in every DOF"),
+            figures,
+            pass: Some(pass),
+        });
+    }
+    claims.push(Claim {
+        number: 2,
+        statement: "Case 1: the comparison controller's largest steady-state tracking errors are about 3e-3 m (x), 3e-3 m (y) and 2e-2 rad (ψ), far larger than the proposed controller's.".into(),
+        pass: all_pass(&c2),
+        checks: c2,
+    });
+
+    // Claim 3
+    let mut c3 = Vec::new();
+    {
+        let (fe, he) = (ftdo.estimation.as_ref().unwrap(), hgdo.estimation.as_ref().unwrap());
+        let band = case1.scenario().metrics.estimation_band;
+        let mut figures = Vec::new();
+        let mut pass = true;
+        for i in 0..3 {
+            figures.push(fig(format!("FTDO {} settle", DOF[i]), fe.settle_time[i], "s"));
+            figures.push(fig(format!("HGDO {} settle", DOF[i]), he.settle_time[i], "s"));
+            pass &= fe.settle_time[i].is_some_and(|t| t <= QUICK) && he.settle_time[i].is_some_and(|t| t <= QUICK);
+        }
+        c3.push(Check {
+            description: format!("both observers estimate quickly: |τ_d − τ̂_d| enters and stays within {band} (N, N, N·m), {on}"),
+            criterion: format!("both within {QUICK} s in every DOF"),
+            figures,
+            pass: Some(pass),
+        });
+        let mut figures = Vec::new();
+        let mut pass = true;
+        for i in 0..3 {
+            let (f, h) = (fe.max_ss.map(|e| e[i]), he.max_ss.map(|e| e[i]));
+            figures.push(fig(format!("FTDO {} max", DOF[i]), f, EST_UNIT[i]));
+            figures.push(fig(format!("HGDO {} max", DOF[i]), h, EST_UNIT[i]));
+            pass &= f.is_some_and(|f| f <= band) && h.is_some_and(|h| h <= band);
+        }
+        c3.push(Check {
+            description: format!("both observers estimate accurately: largest steady-state |τ_d − τ̂_d|, {on}"),
+            criterion: format!("both within the estimation band {band} in every DOF"),
+            figures: figures.clone(),
+            pass: Some(pass),
+        });
+        let mut pass = true;
+        let mut sfig = Vec::new();
+        for i in 0..3 {
+            let (f, h) = (fe.settle_time[i], he.settle_time[i]);
+            sfig.push(fig(format!("HGDO − FTDO {} settle", DOF[i]), f.zip(h).map(|(f, h)| h - f), "s"));
+            pass &= match (f, h) {
+                (Some(f), Some(h)) => h > f,
+                (Some(_), None) => true,
+                _ => false,
+            };
+        }
+        c3.push(Check {
+            description: format!("the HGDO converges more slowly, {on}"),
+            criterion: "HGDO settles later than the FTDO in every DOF".into(),
+            figures: sfig,
+            pass: Some(pass),
+        });
+        let mut pass = true;
+        for i in 0..3 {
+            pass &= matches!((fe.max_ss, he.max_ss), (Some(f), Some(h)) if h[i] > f[i]);
+        }
+        c3.push(Check {
+            description: format!("the HGDO has the larger largest steady-state estimation error, {on}"),
+            criterion: "HGDO > FTDO in every DOF".into(),
+            figures,
+            pass: Some(pass),
+        });
+        let mut figures = Vec::new();
+        let mut pass = fe.max_ss.is_some();
+        for i in 0..3 {
+            let f = fe.max_ss.map(|e| e[i]);
+            figures.push(fig(format!("FTDO {} max", DOF[i]), f, EST_UNIT[i]));
+            figures.push(fig(format!("FTDO {} / 4e-5", DOF[i]), f.map(|f| f / PAPER_FTDO_ERR), "×"));
+            pass &= f.is_some_and(|f| (PAPER_FTDO_ERR / ABOUT..=PAPER_FTDO_ERR * ABOUT).contains(&f));
+        }
+        c3.push(Check {
+            description: format!("the FTDO's steady-state error stays about ±4e-5, {on}"),
+            criterion: format!("largest steady-state |τ_d − τ̂_d| within ×{ABOUT} of 4e-5 in every DOF"),
+            figures,
+            pass: Some(pass),
+        });
+        let mut figures = Vec::new();
+        let mut pass = true;
+        for i in 0..3 {
+            let ratio = fe.max_ss.zip(he.max_ss).map(|(f, h)| h[i] / f[i]);
+            figures.push(fig(format!("HGDO/FTDO {}", DOF[i]), ratio, "×"));
+            pass &= ratio.is_some_and(|r| if i < 2 { r >= FAR } else { r < FAR });
+        }
+        c3.push(Check {
+            description: format!("the FTDO's error is far below the HGDO's except in yaw, where the two are close, {on}"),
+            criterion: format!("HGDO/FTDO ≥ {FAR} in surge and sway, < {FAR} in yaw"),
+            figures,
+            pass: Some(pass),
+        });
+    }
+    claims.push(Claim {
+        number: 3,
+        statement: "Both observers estimate the total disturbance quickly and accurately; the HGDO converges more slowly and has a larger largest steady-state estimation error. The FTDO chatters at times, but its error then stays about ±4e-5, far below the HGDO's except in yaw, where the two are close.".into(),
+        pass: all_pass(&c3),
+        checks: c3,
+    });
+
+    // Claim 4
+    let mut c4 = Vec::new();
+    {
+        let diff = relative_rms_difference(sim, FTDO_LOOP, TRADITIONAL_LOOP, ftdo.window[0]);
+        let figures: Vec<Figure> = (0..3).map(|i| fig(format!("RMS(τ_proposed − τ_traditional)/RMS(τ_traditional) {}", DOF[i]), diff[i], "")).collect();
+        c4.push(Check {
+            description: format!("the two controllers' inputs are similar in the steady-state window, {on}"),
+            criterion: format!("relative RMS difference ≤ {SIMILAR} in every DOF"),
+            pass: Some(diff.iter().all(|d| d.is_some_and(|d| d <= SIMILAR))),
+            figures,
+        });
+        let s = sim.scenario();
+        let omega = s.reference.max_frequency().max(DisturbanceSignal::new(&s.disturbance).max_frequency());
+        let (ip, it) = (chattering_index(ftdo, omega), chattering_index(trad, omega));
+        let mut figures = Vec::new();
+        for i in 0..3 {
+            figures.push(fig(format!("proposed+FTDO τ_{} chattering index", ["u", "v", "r"][i]), ip[i], ""));
+            figures.push(fig(format!("traditional τ_{} chattering index", ["u", "v", "r"][i]), it[i], ""));
+        }
+        c4.push(Check {
+            description: format!("both vary smoothly (ω_max = {omega} rad/s), {on}"),
+            criterion: format!("chattering index ≤ {SMOOTH} for both in every DOF"),
+            pass: Some(ip.iter().chain(it.iter()).all(|x| x.is_some_and(|x| x <= SMOOTH))),
+            figures,
+        });
+    }
+    claims.push(Claim {
+        number: 4,
+        statement: "The control inputs of the two controllers are similar and vary smoothly.".into(),
+        pass: all_pass(&c4),
+        checks: c4,
+    });
+
+    // Claim 5
+    let mut c5 = Vec::new();
+    {
+        let ratio3 = |a: Option<[f64; 3]>, b: Option<[f64; 3]>| -> [Option<f64>; 3] {
+            [0, 1, 2].map(|i| a.zip(b).map(|(a, b)| b[i] / a[i]))
+        };
+        let track = |id: &str| ratio3(get(&m1, id).max_abs_error_ss, get(&m2, id).max_abs_error_ss);
+        let est = |id: &str| {
+            ratio3(get(&m1, id).estimation.as_ref().and_then(|e| e.max_ss), get(&m2, id).estimation.as_ref().and_then(|e| e.max_ss))
+        };
+        let mut push = |what: &str, r: [Option<f64>; 3], grow: bool| {
+            let figures = (0..3).map(|i| fig(format!("case 2 / case 1 {}", DOF[i]), r[i], "×")).collect();
+            let pass = r.iter().all(|x| x.is_some_and(|x| if grow { x >= GROWTH } else { x < GROWTH }));
+            c5.push(Check {
+                description: what.into(),
+                criterion: if grow { format!("grows: ratio ≥ {GROWTH} in every DOF") } else { format!("barely changes: ratio < {GROWTH} in every DOF") },
+                figures,
+                pass: Some(pass),
+            });
+        };
+        push("proposed + FTDO: largest steady-state tracking error", track(FTDO_LOOP), false);
+        push("FTDO: largest steady-state estimation error", est(FTDO_LOOP), false);
+        push("traditional BSMC: largest steady-state tracking error", track(TRADITIONAL_LOOP), true);
+        push("HGDO: largest steady-state estimation error", est(HGDO_LOOP), true);
+    }
+    claims.push(Claim {
+        number: 5,
+        statement: "Case 2 (same gains): the proposed method's tracking and estimation errors barely change, while the comparators' errors grow.".into(),
+        pass: all_pass(&c5),
+        checks: c5,
+    });
+
+    ClaimsReport { case, compensation, case1: m1, case2: m2, claims }
+}
+
+fn ftdo_band(sim: &Simulation) -> f64 {
+    sim.scenario().metrics.band
+}

@@ -1,0 +1,248 @@
+//! Scenario configuration: serde structs (JSON in and out, unknown fields rejected),
+//! validation that names the field path and the allowed range, and the paper's presets.
+//!
+//! A scenario is the shared plant, reference, disturbance and integrator plus a list of
+//! closed loops (observer + controller + gains, each with an id). Presets `case1` and `case2`
+//! are the paper's two cases (SPEC §5) with its three loops.
+
+use crate::control::{BsmcGains, CfBsmcGains, ControllerConfig};
+use crate::disturbance::Disturbance;
+use crate::metrics::MetricsConfig;
+use crate::model::VehicleParams;
+use crate::observer::{FtdoGains, HgdoGains, ObserverConfig};
+use crate::reference::Reference;
+use crate::sim::integrator::Method;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Most integration steps a run may take.
+pub const MAX_STEPS: u64 = 10_000_000;
+/// Most loops in one scenario.
+pub const MAX_LOOPS: usize = 8;
+/// Most sinusoidal terms per DOF of a disturbance.
+pub const MAX_TERMS: usize = 16;
+
+/// A whole scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Free-form label.
+    #[serde(default)]
+    pub name: String,
+    pub plant: PlantConfig,
+    pub initial: InitialState,
+    pub reference: Reference,
+    pub disturbance: Disturbance,
+    pub integrator: IntegratorConfig,
+    #[serde(default)]
+    pub recorder: RecorderConfig,
+    #[serde(default)]
+    pub metrics: MetricsConfig,
+    /// A run stops as diverged when any `|η_e|` (m, m, rad) or `|υ|` (m/s, rad/s) exceeds this,
+    /// or any state is not finite; > 0. Default 1000.
+    #[serde(default = "default_bound")]
+    pub divergence_bound: f64,
+    /// The closed loops to compare, 1 to 8.
+    pub loops: Vec<LoopConfig>,
+}
+
+fn default_bound() -> f64 {
+    1e3
+}
+
+/// The true plant: nominal model plus model error.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct PlantConfig {
+    /// The nominal model the blocks know (eq 3).
+    pub nominal: VehicleParams,
+    /// Model error `μ` (dimensionless), > −1: the true plant is `(1 + μ)` times the nominal.
+    /// Paper: 0.1 (case 1), 0.4 (case 2).
+    pub model_error: f64,
+}
+
+/// Initial state. Paper: `η(0) = [1.8 m, 0.2 m, 0 rad]`, `υ(0) = 0`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// `η(0)` (m, m, rad).
+    pub eta: [f64; 3],
+    /// `υ(0)` (m/s, m/s, rad/s).
+    pub nu: [f64; 3],
+}
+
+/// Integration settings (SPEC 7.6, 7.9).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct IntegratorConfig {
+    #[serde(default)]
+    pub method: Method,
+    /// Step (s), > 0. Default 0.001.
+    pub dt: f64,
+    /// Run length (s), > 0; the run ends at the first step at or after it. Default 100.
+    pub t_end: f64,
+    /// Sample period of a zero-order-hold controller (s): a multiple of `dt`, at most `t_end`.
+    /// Null (the default) evaluates the control law at every stage (continuous control).
+    #[serde(default)]
+    pub control_period: Option<f64>,
+}
+
+impl IntegratorConfig {
+    /// Number of steps: `t_end / dt`, rounded up unless within 1e-9 of an integer.
+    pub fn steps(&self) -> f64 {
+        let r = self.t_end / self.dt;
+        if (r - r.round()).abs() <= 1e-9 * r.max(1.0) {
+            r.round()
+        } else {
+            r.ceil()
+        }
+    }
+
+    /// The control period in steps, when sampled.
+    pub fn control_every(&self) -> Option<u64> {
+        self.control_period.map(|p| (p / self.dt).round().max(1.0) as u64)
+    }
+}
+
+/// What the recorder keeps.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields, default)]
+pub struct RecorderConfig {
+    /// Keep every k-th step (and the last), k ≥ 1. Default 1.
+    pub every: u64,
+}
+
+impl Default for RecorderConfig {
+    fn default() -> Self {
+        Self { every: 1 }
+    }
+}
+
+/// One closed loop.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct LoopConfig {
+    /// 1–64 characters from `A–Z a–z 0–9 _ -`, unique in the scenario (it names output files).
+    pub id: String,
+    pub observer: ObserverConfig,
+    pub controller: ControllerConfig,
+}
+
+/// A problem with a configuration: the field's path and what is allowed.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+pub struct ConfigError {
+    /// Dotted path, e.g. `loops[0].observer.beta1`; empty for the document as a whole.
+    pub path: String,
+    pub message: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.path.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.path, self.message)
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+/// A warning: the scenario is valid but may not behave (e.g. `dt` above a block's step limit).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+pub struct ConfigWarning {
+    pub path: String,
+    pub message: String,
+}
+
+impl fmt::Display for ConfigWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.path, self.message)
+    }
+}
+
+/// Parses a scenario from JSON; errors name the field path.
+pub fn from_json(text: &str) -> Result<Scenario, ConfigError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| ConfigError { path: e.path().to_string().replace("?", ""), message: e.inner().to_string() })
+}
+
+impl Scenario {
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a scenario always serialises")
+    }
+
+    /// The paper's case 1 or 2 (SPEC §5), with its three loops.
+    pub fn paper_case(case: u8) -> Self {
+        let (mu, a) = if case == 2 { (0.4, 2.0) } else { (0.1, 1.0) };
+        Scenario {
+            name: format!("Paper case {case}: model error +{}%, disturbance ×{a}", mu * 100.0),
+            plant: PlantConfig { nominal: VehicleParams::default(), model_error: mu },
+            initial: InitialState { eta: [1.8, 0.2, 0.0], nu: [0.0; 3] },
+            reference: Reference::paper(),
+            disturbance: Disturbance::Paper { scale: a },
+            integrator: IntegratorConfig { method: Method::Rk4, dt: 1e-3, t_end: 100.0, control_period: None },
+            recorder: RecorderConfig { every: 10 },
+            metrics: MetricsConfig::default(),
+            divergence_bound: default_bound(),
+            loops: paper_loops(),
+        }
+    }
+
+    /// Every preset's name.
+    pub const PRESETS: [&'static str; 4] = ["case1", "case2", "figure_eight", "line"];
+
+    /// A preset by name.
+    pub fn preset(name: &str) -> Option<Self> {
+        match name {
+            "case1" => Some(Self::paper_case(1)),
+            "case2" => Some(Self::paper_case(2)),
+            "figure_eight" => {
+                let mut s = Self::paper_case(1);
+                s.name = "Figure-eight 4 m × 2 m at 0.1 rad/s, case 1 plant and gains".into();
+                s.reference = Reference::FigureEight { center: [0.0, 0.0], amplitude: [2.0, 1.0], rate: 0.1, heading_offset: 0.0 };
+                s.initial.eta = [0.2, -0.2, 0.0];
+                s.integrator.t_end = 126.0;
+                Some(s)
+            }
+            "line" => {
+                let mut s = Self::paper_case(1);
+                s.name = "Straight line at 0.2 m/s, case 1 plant and gains".into();
+                s.reference = Reference::Line { start: [0.0, 0.0], velocity: [0.2, 0.1], heading_offset: 0.0 };
+                s.initial.eta = [0.3, -0.2, 0.0];
+                s.integrator.t_end = 60.0;
+                Some(s)
+            }
+            _ => None,
+        }
+    }
+}
+
+/// The paper's three loops: proposed + FTDO, proposed + HGDO, traditional BSMC.
+pub fn paper_loops() -> Vec<LoopConfig> {
+    vec![
+        LoopConfig {
+            id: "proposed_ftdo".into(),
+            observer: ObserverConfig::Ftdo(FtdoGains::default()),
+            controller: ControllerConfig::Proposed(CfBsmcGains::default()),
+        },
+        LoopConfig {
+            id: "proposed_hgdo".into(),
+            observer: ObserverConfig::Hgdo(HgdoGains::default()),
+            controller: ControllerConfig::Proposed(CfBsmcGains::default()),
+        },
+        LoopConfig {
+            id: "traditional_bsmc".into(),
+            observer: ObserverConfig::None,
+            controller: ControllerConfig::Traditional(BsmcGains::default()),
+        },
+    ]
+}

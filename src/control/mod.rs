@@ -1,0 +1,84 @@
+//! Trajectory-tracking controllers: compute the control `τ` (N, N, N·m) from the pose `η`,
+//! velocity `υ`, reference and the observer's estimate `τ̂_d`.
+//!
+//! A controller's state is at most four 3-vectors ([`CtrlState`]): integrals, filter states,
+//! compensation. [`Controller::evaluate`] is a pure function of (stage context, state,
+//! estimate), returning `τ`, the state derivative and the signals worth recording.
+
+pub mod bsmc;
+pub mod cf_bsmc;
+pub mod command_filter;
+
+use crate::model::{Nominal, Rotation, V3};
+use crate::reference::RefSample;
+use crate::sim::integrator::BlockRate;
+use serde::{Deserialize, Serialize};
+
+pub use bsmc::{Bsmc, BsmcGains};
+pub use cf_bsmc::{CfBsmc, CfBsmcGains, Compensation, StabilityConditions};
+pub use command_filter::CommandFilter;
+
+/// Controller state: up to four 3-vectors (unused ones stay zero).
+pub type CtrlState = [V3; 4];
+
+/// Everything a block may read at one integrator stage, computed once per stage.
+pub struct StageCtx<'a> {
+    pub eta: V3,
+    pub nu: V3,
+    /// `J(ψ)` (eq 2).
+    pub j: Rotation,
+    /// `Ĉ(υ)υ + D̂(υ)υ`.
+    pub cd: V3,
+    pub reference: &'a RefSample,
+    pub nominal: &'a Nominal,
+}
+
+/// What [`Controller::evaluate`] returns.
+pub struct ControlOutput {
+    pub tau: V3,
+    pub dx: CtrlState,
+    /// Controller-specific signals, named by [`Controller::signal_names`].
+    pub signals: [V3; 4],
+}
+
+pub trait Controller {
+    fn initial_state(&self, ctx: &StageCtx) -> CtrlState;
+    fn evaluate(&self, ctx: &StageCtx, x: &CtrlState, tau_d_hat: &V3) -> ControlOutput;
+    /// Names of the state vectors, for divergence messages.
+    fn state_names(&self) -> [&'static str; 4];
+    /// Channel names (three per vector) of the recorded `signals`, in order; may be shorter
+    /// than four vectors.
+    fn signal_names(&self) -> &'static [[&'static str; 3]];
+    /// Fastest linear rates, for the step-size warning.
+    fn rates(&self) -> Vec<BlockRate>;
+    /// Eq 26's sufficient stability conditions, where the controller has them.
+    fn stability(&self) -> Option<StabilityConditions> {
+        None
+    }
+}
+
+/// Which controller a loop uses, with its gains. `"type"` selects it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ControllerConfig {
+    /// The paper's command-filtered backstepping sliding-mode controller, eq 14–24.
+    Proposed(CfBsmcGains),
+    /// Traditional backstepping sliding-mode control, eq 31.
+    Traditional(BsmcGains),
+}
+
+impl ControllerConfig {
+    pub fn label(&self) -> &'static str {
+        match self {
+            ControllerConfig::Proposed(_) => "command-filtered BSMC",
+            ControllerConfig::Traditional(_) => "traditional BSMC",
+        }
+    }
+}
+
+/// `tanh` element-wise, with `libm` so native and wasm agree bit for bit.
+#[inline]
+pub(crate) fn tanh3(v: &V3) -> V3 {
+    V3::new(libm::tanh(v.x), libm::tanh(v.y), libm::tanh(v.z))
+}

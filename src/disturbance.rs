@@ -1,0 +1,162 @@
+//! External disturbances `τ_do(t)` (N, N, N·m).
+//!
+//! The paper's eq 29 is a bias plus two sinusoids per DOF, scaled by `a` (case 1: a = 1,
+//! case 2: a = 2). It is one instance of the general sum of sinusoids below.
+
+use crate::model::V3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// An external disturbance. `"type"` selects the kind.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Disturbance {
+    /// Eq 29 times `scale` (the paper's `a`: 1 in case 1, 2 in case 2).
+    Paper {
+        /// Scale `a` (dimensionless), finite.
+        scale: f64,
+    },
+    /// A constant `τ_do` (N, N, N·m).
+    Constant { value: [f64; 3] },
+    /// No external disturbance.
+    Zero,
+    /// `scale · (bias_i + Σ_j amplitude_j · f_j(frequency_j t + phase_j))` per DOF, `f = sin | cos`.
+    Sinusoids {
+        /// Overall scale (dimensionless).
+        #[serde(default = "one")]
+        scale: f64,
+        /// Surge, sway and yaw components.
+        dofs: [DofSignal; 3],
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// One DOF of a sum-of-sinusoids disturbance.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct DofSignal {
+    /// Constant part (N or N·m).
+    #[serde(default)]
+    pub bias: f64,
+    /// At most 16 sinusoidal terms.
+    #[serde(default)]
+    pub terms: Vec<Sinusoid>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(rename_all = "snake_case")]
+pub enum Wave {
+    Sin,
+    Cos,
+}
+
+/// `amplitude · f(frequency · t + phase)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct Sinusoid {
+    /// Amplitude (N or N·m).
+    pub amplitude: f64,
+    /// Angular frequency (rad/s), ≥ 0.
+    pub frequency: f64,
+    /// Phase (rad).
+    #[serde(default)]
+    pub phase: f64,
+    /// `sin` or `cos`.
+    #[serde(default = "sin")]
+    pub wave: Wave,
+}
+
+fn sin() -> Wave {
+    Wave::Sin
+}
+
+fn term(amplitude: f64, frequency: f64, phase: f64, wave: Wave) -> Sinusoid {
+    Sinusoid { amplitude, frequency, phase, wave }
+}
+
+/// The three DOFs of eq 29, unscaled.
+pub fn eq29_dofs() -> [DofSignal; 3] {
+    use Wave::{Cos, Sin};
+    [
+        DofSignal { bias: 1.1, terms: vec![term(0.5, 0.2, PI / 4.0, Sin), term(0.2, 0.6, PI / 6.0, Cos)] },
+        DofSignal { bias: 0.9, terms: vec![term(0.3, 0.3, PI / 3.0, Sin), term(0.4, 0.4, PI / 5.0, Cos)] },
+        DofSignal { bias: 1.3, terms: vec![term(0.6, 0.1, PI / 8.0, Sin), term(0.1, 0.7, PI / 4.0, Cos)] },
+    ]
+}
+
+/// A disturbance ready to evaluate: every kind reduced to a scaled sum of sinusoids.
+#[derive(Clone, Debug)]
+pub struct DisturbanceSignal {
+    scale: f64,
+    dofs: [DofSignal; 3],
+}
+
+impl DisturbanceSignal {
+    pub fn new(d: &Disturbance) -> Self {
+        let flat = |v: [f64; 3]| v.map(|bias| DofSignal { bias, terms: vec![] });
+        match d {
+            Disturbance::Paper { scale } => Self { scale: *scale, dofs: eq29_dofs() },
+            Disturbance::Constant { value } => Self { scale: 1.0, dofs: flat(*value) },
+            Disturbance::Zero => Self { scale: 1.0, dofs: flat([0.0; 3]) },
+            Disturbance::Sinusoids { scale, dofs } => Self { scale: *scale, dofs: dofs.clone() },
+        }
+    }
+
+    /// `τ_do(t)`.
+    pub fn at(&self, t: f64) -> V3 {
+        let dof = |d: &DofSignal| {
+            let mut sum = d.bias;
+            for s in &d.terms {
+                let arg = s.frequency * t + s.phase;
+                let w = match s.wave {
+                    Wave::Sin => libm::sin(arg),
+                    Wave::Cos => libm::cos(arg),
+                };
+                sum += s.amplitude * w;
+            }
+            self.scale * sum
+        };
+        V3::new(dof(&self.dofs[0]), dof(&self.dofs[1]), dof(&self.dofs[2]))
+    }
+
+    /// The highest angular frequency present (rad/s).
+    pub fn max_frequency(&self) -> f64 {
+        self.dofs.iter().flat_map(|d| d.terms.iter()).map(|s| s.frequency.abs()).fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_signal_is_eq29_scaled() {
+        let a = 2.0;
+        let d = DisturbanceSignal::new(&Disturbance::Paper { scale: a });
+        for k in 0..100 {
+            let t = 0.77 * k as f64;
+            let expect = V3::new(
+                1.1 + 0.5 * libm::sin(0.2 * t + PI / 4.0) + 0.2 * libm::cos(0.6 * t + PI / 6.0),
+                0.9 + 0.3 * libm::sin(0.3 * t + PI / 3.0) + 0.4 * libm::cos(0.4 * t + PI / 5.0),
+                1.3 + 0.6 * libm::sin(0.1 * t + PI / 8.0) + 0.1 * libm::cos(0.7 * t + PI / 4.0),
+            ) * a;
+            // Same operations in the same order: the same bits.
+            assert_eq!(d.at(t), expect);
+        }
+        assert_eq!(d.max_frequency(), 0.7);
+    }
+
+    #[test]
+    fn constant_and_zero() {
+        let c = DisturbanceSignal::new(&Disturbance::Constant { value: [1.0, -2.0, 0.5] });
+        assert_eq!(c.at(3.0), V3::new(1.0, -2.0, 0.5));
+        assert_eq!(DisturbanceSignal::new(&Disturbance::Zero).at(5.0), V3::zeros());
+    }
+}

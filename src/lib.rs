@@ -1,0 +1,36 @@
+//! # rov-sim
+//!
+//! Trajectory-tracking control of an underwater vehicle with model uncertainty and
+//! time-varying disturbance: the finite-time disturbance observer (FTDO) and command-filtered
+//! backstepping sliding-mode controller of
+//!
+//! > Luo Yihan, Wu Jiaming, Su Baiming, Zhou Huifeng, "Trajectory tracking control of underwater
+//! > vehicle considering model uncertainty and time-varying disturbance", *Ship Science and
+//! > Technology* 45(24):108–115, 2023. DOI 10.3404/j.issn.1672-7649.2023.24.020.
+//!
+//! with the paper's comparators (high-gain observer, traditional backstepping SMC), in one
+//! deterministic core that runs natively and in WebAssembly.
+//!
+//! Modules, from the ground up: [`model`] (eq 1–4), [`reference`] (eq 28), [`disturbance`]
+//! (eq 29), [`observer`] (eq 5–7, 30), [`control`] (eq 14–24, 31), [`sim`] (closed loop,
+//! integrators, recorder, step/run API), [`metrics`], [`config`] and [`validate`] (scenarios and
+//! presets), [`claims`] (the paper's five claims, checked).
+
+pub mod claims;
+pub mod config;
+pub mod control;
+pub mod disturbance;
+pub mod metrics;
+pub mod model;
+pub mod observer;
+pub mod reference;
+pub mod report;
+pub mod sim;
+pub mod validate;
+
+/// Degree-of-freedom names, in vector order.
+pub const DOF: [&str; 3] = ["surge", "sway", "yaw"];
+
+pub use config::{ConfigError, ConfigWarning, LoopConfig, Scenario};
+pub use metrics::LoopMetrics;
+pub use sim::simulation::{SimOptions, Simulation, Status};

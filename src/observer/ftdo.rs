@@ -1,0 +1,198 @@
+//! Finite-time disturbance observer (FTDO), eq 5–7 (SPEC §2).
+//!
+//! With `σ1 = M̂ υ` (measured momentum), `σ̃1 = σ1 − σ̂1` and `F = −Ĉ(υ)υ − D̂(υ)υ`:
+//!
+//! ```text
+//! σ̂1' = F + τ + σ̂2 + K1 Φ1(σ̃1)        φ1 = sig^β1(σ̃1) + sig^β2(σ̃1)
+//! σ̂2' = K2 Φ2(σ̃1)                     φ2 = φ1' φ1,  φ1' = β1|σ̃1|^(β1−1) + β2|σ̃1|^(β2−1)
+//! τ̂_d = σ̂2
+//! ```
+//!
+//! `φ1'` is infinite at `σ̃1 = 0` but `φ2` is not: `φ2 = sign(x)(β1|x|^(2β1−1) +
+//! (β1+β2)|x|^(β1+β2−1) + β2|x|^(2β2−1))`, zero at zero because every exponent is positive
+//! when `1/2 < β1 < 1 < β2 < 2`. Initial state `σ̂1(0) = M̂ υ(0)`, `σ̂2(0) = 0`.
+
+use super::{nominal_mass, ObsState, Observer};
+use crate::model::{Nominal, V3};
+use crate::sim::integrator::BlockRate;
+use serde::{Deserialize, Serialize};
+
+/// FTDO gains. Paper (section 3): `K1 = 20 I`, `K2 = 200 I`, `β1 = 0.7`, `β2 = 1.25` (SPEC 7.1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct FtdoGains {
+    /// Diagonal of `K1` (1/s·(kg·m/s)^(1−β)), each ≥ 0. Paper: 20.
+    pub k1: [f64; 3],
+    /// Diagonal of `K2`, each ≥ 0. Paper: 200.
+    pub k2: [f64; 3],
+    /// `β1` in (0.5, 1). Paper: 0.7.
+    pub beta1: f64,
+    /// `β2` in (1, 2). Paper: 1.25.
+    pub beta2: f64,
+}
+
+impl Default for FtdoGains {
+    fn default() -> Self {
+        Self { k1: [20.0; 3], k2: [200.0; 3], beta1: 0.7, beta2: 1.25 }
+    }
+}
+
+/// `(φ1, φ2)` of eq 7 for one component `x = σ̃1i`.
+///
+/// Both powers come from one logarithm: with `q_k = |x|^(β_k − 1)`,
+/// `φ1 = sign(x)|x|(q1 + q2)` and `φ1' = β1 q1 + β2 q2`. Writing `|x|^β = |x|·q` rather than
+/// `q²/|x|`-style quotients keeps every intermediate finite down to subnormal `x`.
+#[inline]
+pub fn phi(x: f64, beta1: f64, beta2: f64) -> (f64, f64) {
+    if x == 0.0 {
+        return (0.0, 0.0);
+    }
+    let a = x.abs();
+    let l = libm::log(a);
+    let q1 = libm::exp((beta1 - 1.0) * l);
+    let q2 = libm::exp((beta2 - 1.0) * l);
+    let phi1 = a * (q1 + q2);
+    let dphi1 = beta1 * q1 + beta2 * q2;
+    let s = if x > 0.0 { 1.0 } else { -1.0 };
+    (s * phi1, s * (phi1 * dphi1))
+}
+
+#[derive(Clone, Debug)]
+pub struct Ftdo {
+    m: V3,
+    k1: V3,
+    k2: V3,
+    beta1: f64,
+    beta2: f64,
+}
+
+impl Ftdo {
+    pub fn new(g: &FtdoGains, n: &Nominal) -> Self {
+        Self { m: nominal_mass(n), k1: V3::from(g.k1), k2: V3::from(g.k2), beta1: g.beta1, beta2: g.beta2 }
+    }
+}
+
+impl Observer for Ftdo {
+    fn initial_state(&self, nu0: &V3) -> ObsState {
+        [self.m.component_mul(nu0), V3::zeros()]
+    }
+
+    #[inline]
+    fn estimate(&self, x: &ObsState, _: &V3) -> V3 {
+        x[1]
+    }
+
+    #[inline]
+    fn derivative(&self, x: &ObsState, nu: &V3, cd: &V3, tau: &V3) -> ObsState {
+        let sigma1_tilde = self.m.component_mul(nu) - x[0];
+        let mut phi1 = V3::zeros();
+        let mut phi2 = V3::zeros();
+        for i in 0..3 {
+            (phi1[i], phi2[i]) = phi(sigma1_tilde[i], self.beta1, self.beta2);
+        }
+        [tau - cd + x[1] + self.k1.component_mul(&phi1), self.k2.component_mul(&phi2)]
+    }
+
+    fn state_names(&self) -> [&'static str; 2] {
+        ["sigma1_hat", "sigma2_hat"]
+    }
+
+    fn rates(&self) -> Vec<BlockRate> {
+        // Non-Lipschitz at σ̃1 = 0, so no step is small enough to avoid chattering there; the
+        // estimate that matters for stability is the error dynamics linearised at |σ̃1| = 1,
+        // x'' + k1 φ1'(1) x' + k2 φ2'(1) x = 0 with φ1'(1) = β1 + β2 and
+        // φ2'(1) = φ1'(1)² + φ1(1) φ1''(1) = (β1+β2)² + 2(β1(β1−1) + β2(β2−1)).
+        let (b1, b2) = (self.beta1, self.beta2);
+        let d1 = b1 + b2;
+        let d2 = d1 * d1 + 2.0 * (b1 * (b1 - 1.0) + b2 * (b2 - 1.0));
+        (0..3)
+            .map(|i| {
+                let (p, q) = (self.k1[i] * d1, self.k2[i] * d2);
+                BlockRate::from_quadratic(format!("FTDO {} channel (linearised at |σ̃1| = 1)", crate::DOF[i]), p, q)
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::VehicleParams;
+
+    fn expanded_phi2(x: f64, b1: f64, b2: f64) -> f64 {
+        let a = x.abs();
+        x.signum()
+            * (b1 * libm::pow(a, 2.0 * b1 - 1.0)
+                + (b1 + b2) * libm::pow(a, b1 + b2 - 1.0)
+                + b2 * libm::pow(a, 2.0 * b2 - 1.0))
+    }
+
+    #[test]
+    fn phi2_is_finite_zero_at_zero_and_matches_expansion() {
+        let (b1, b2) = (0.7, 1.25);
+        assert_eq!(phi(0.0, b1, b2), (0.0, 0.0));
+        assert_eq!(phi(-0.0, b1, b2), (0.0, 0.0));
+        // From the smallest subnormal to 1e30 both forms agree to the rounding of a handful of
+        // exp/log/pow calls: exp(a·ln|x|) turns the rounding of ln|x| into a relative error of
+        // |a ln|x||·ε with |a| ≤ 1.5, so allow (4|ln x| + 16)·ε.
+        let mut x = 5e-324_f64;
+        while x < 1e30 {
+            for s in [1.0, -1.0] {
+                let (p1, p2) = phi(s * x, b1, b2);
+                assert!(p1.is_finite() && p2.is_finite(), "x = {x}");
+                let e = expanded_phi2(s * x, b1, b2);
+                let p1_direct = s * (libm::pow(x, b1) + libm::pow(x, b2));
+                let tol = (4.0 * x.ln().abs() + 16.0) * f64::EPSILON;
+                if e != 0.0 {
+                    assert!(((p2 - e) / e).abs() < tol, "φ2({}) = {p2} vs {e}", s * x);
+                }
+                if p1_direct != 0.0 {
+                    assert!(((p1 - p1_direct) / p1_direct).abs() < tol, "φ1({}) = {p1} vs {p1_direct}", s * x);
+                }
+            }
+            x *= 3.7;
+        }
+        // Near zero φ2 ~ β1|x|^(2β1−1) = 0.7 |x|^0.4 → 0.
+        let (_, p) = phi(1e-300, b1, b2);
+        assert!(p > 0.0 && p < 1e-110);
+    }
+
+    #[test]
+    fn converges_to_a_constant_disturbance() {
+        // Plant M̂υ̇ = −cd + τ + τ_d with constant τ_d and τ = 0: the error dynamics are
+        // autonomous, and the observer must settle on τ_d. Integrate plant + observer with RK4.
+        let n = Nominal::new(&VehicleParams::default());
+        let obs = Ftdo::new(&FtdoGains::default(), &n);
+        let tau_d = V3::new(1.5, -0.8, 0.3);
+        let tau = V3::zeros();
+        let mut nu = V3::new(0.1, 0.0, -0.2);
+        let mut x = obs.initial_state(&nu);
+        let h = 1e-4;
+        let f = |nu: &V3, x: &ObsState| {
+            let cd = n.coriolis(nu) + n.damping(nu);
+            let nu_dot = (tau + tau_d - cd).component_mul(&n.m_inv);
+            (nu_dot, obs.derivative(x, nu, &cd, &tau))
+        };
+        let add = |x: &ObsState, k: &ObsState, s: f64| [x[0] + k[0] * s, x[1] + k[1] * s];
+        let mut err_at_1s = 0.0;
+        for step in 0..30_000 {
+            let (a1, b1) = f(&nu, &x);
+            let (a2, b2) = f(&(nu + a1 * (h / 2.0)), &add(&x, &b1, h / 2.0));
+            let (a3, b3) = f(&(nu + a2 * (h / 2.0)), &add(&x, &b2, h / 2.0));
+            let (a4, b4) = f(&(nu + a3 * h), &add(&x, &b3, h));
+            nu += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
+            for j in 0..2 {
+                x[j] += (b1[j] + b2[j] * 2.0 + b3[j] * 2.0 + b4[j]) * (h / 6.0);
+            }
+            if step == 10_000 {
+                err_at_1s = (obs.estimate(&x, &nu) - tau_d).amax();
+            }
+        }
+        let err = (obs.estimate(&x, &nu) - tau_d).amax();
+        // Finite-time convergence: the error reaches the discretisation floor, which for
+        // h = 1e-4 is far below 1e-6 of a 1.5 N disturbance, and it stays there.
+        assert!(err < 1e-6, "estimation error after 3 s: {err}");
+        assert!(err_at_1s < 1e-3, "estimation error after 1 s: {err_at_1s}");
+    }
+}

@@ -1,0 +1,112 @@
+//! High-gain disturbance observer (HGDO), eq 30 (SPEC §4), the paper's comparator.
+//!
+//! Eq 30 reads `K τ̂_d' = υ̇ − M̂⁻¹(−Ĉυ − D̂υ + τ_re)` with `τ_re = τ + τ̂_d`, i.e.
+//! `τ̂_d' = K⁻¹ M̂⁻¹ (τ_d − τ̂_d)`: each channel is a first-order lag at rate `1/(K_i m_i)`.
+//! It needs the acceleration `υ̇`; we use the acceleration-free form with the same
+//! trajectory, `τ̂_d = ξ + K⁻¹ υ`, `ξ' = K⁻¹ M̂⁻¹ (Ĉυ + D̂υ − τ − τ̂_d)` (valid because `M̂`
+//! and `K` are diagonal). The estimate starts at 0, as the FTDO's does: `ξ(0) = −K⁻¹ υ(0)`.
+//!
+//! The yaw channel's rate `1/(K·m33) ≈ 1148 1/s` at the paper's `K = 0.001` bounds the RK4
+//! step at about 2.4 ms.
+
+use super::{ObsState, Observer};
+use crate::model::{Nominal, V3};
+use crate::sim::integrator::BlockRate;
+use serde::{Deserialize, Serialize};
+
+/// HGDO gain. Paper: `K = 0.001 I` (eq 30).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct HgdoGains {
+    /// Diagonal of `K` (s/kg-ish: the lag time constant is `K_i m_i` s), each > 0. Paper: 0.001.
+    pub k: [f64; 3],
+}
+
+impl Default for HgdoGains {
+    fn default() -> Self {
+        Self { k: [0.001; 3] }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Hgdo {
+    k_inv: V3,
+    /// `K⁻¹ M̂⁻¹`, the per-channel rate (1/s).
+    rate: V3,
+}
+
+impl Hgdo {
+    pub fn new(g: &HgdoGains, n: &Nominal) -> Self {
+        let k_inv = V3::from(g.k).map(|k| 1.0 / k);
+        Self { k_inv, rate: k_inv.component_mul(&n.m_inv) }
+    }
+}
+
+impl Observer for Hgdo {
+    fn initial_state(&self, nu0: &V3) -> ObsState {
+        [-self.k_inv.component_mul(nu0), V3::zeros()]
+    }
+
+    #[inline]
+    fn estimate(&self, x: &ObsState, nu: &V3) -> V3 {
+        x[0] + self.k_inv.component_mul(nu)
+    }
+
+    #[inline]
+    fn derivative(&self, x: &ObsState, nu: &V3, cd: &V3, tau: &V3) -> ObsState {
+        let tau_d_hat = self.estimate(x, nu);
+        [self.rate.component_mul(&(cd - tau - tau_d_hat)), V3::zeros()]
+    }
+
+    fn state_names(&self) -> [&'static str; 2] {
+        ["xi", "unused"]
+    }
+
+    fn rates(&self) -> Vec<BlockRate> {
+        (0..3)
+            .map(|i| BlockRate::real(format!("HGDO {} channel (rate 1/(K·m) = {:.4} 1/s)", crate::DOF[i], self.rate[i]), -self.rate[i]))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::VehicleParams;
+
+    #[test]
+    fn error_decays_at_rate_k_inv_m_inv() {
+        // With a constant τ_d and the plant driven open loop, τ̃_d(t) = τ̃_d(0) e^{−t/(K m)}
+        // exactly; RK4 at h = 1e-5 (h·rate ≤ 0.0115) reproduces the exponential to a relative
+        // error of ~(h·rate)⁴/120 per step, far below the 1e-6 asserted.
+        let n = Nominal::new(&VehicleParams::default());
+        let obs = Hgdo::new(&HgdoGains::default(), &n);
+        let tau_d = V3::new(1.5, -0.8, 0.3);
+        let tau = V3::new(0.2, 0.1, -0.05);
+        let f = |nu: &V3, x: &ObsState| {
+            let cd = n.coriolis(nu) + n.damping(nu);
+            ((tau + tau_d - cd).component_mul(&n.m_inv), obs.derivative(x, nu, &cd, &tau))
+        };
+        let mut nu = V3::new(0.3, -0.1, 0.2);
+        let mut x = obs.initial_state(&nu);
+        assert_eq!(obs.estimate(&x, &nu), V3::zeros());
+        let h = 1e-5;
+        let steps = 500; // t = 5 ms: yaw has decayed by e^{-5.7}, surge by e^{-0.23}
+        for _ in 0..steps {
+            let (a1, b1) = f(&nu, &x);
+            let (a2, b2) = f(&(nu + a1 * (h / 2.0)), &[x[0] + b1[0] * (h / 2.0), x[1]]);
+            let (a3, b3) = f(&(nu + a2 * (h / 2.0)), &[x[0] + b2[0] * (h / 2.0), x[1]]);
+            let (a4, b4) = f(&(nu + a3 * h), &[x[0] + b3[0] * h, x[1]]);
+            nu += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
+            x[0] += (b1[0] + b2[0] * 2.0 + b3[0] * 2.0 + b4[0]) * (h / 6.0);
+        }
+        let t = h * steps as f64;
+        let err = tau_d - obs.estimate(&x, &nu);
+        for i in 0..3 {
+            let rate = 1.0 / (0.001 * n.m[i]);
+            let expect = tau_d[i] * libm::exp(-rate * t);
+            assert!(((err[i] - expect) / expect).abs() < 1e-6, "DOF {i}: {} vs {expect}", err[i]);
+        }
+    }
+}

@@ -1,0 +1,90 @@
+//! Disturbance observers: estimate the total disturbance `τ_d` of eq 4 from the measured
+//! velocity `υ` and the applied control `τ`.
+//!
+//! An observer's state is at most two 3-vectors ([`ObsState`]); its derivative is a pure
+//! function of (state, `υ`, `Ĉυ + D̂υ`, `τ`) so the integrator can call it at any stage.
+
+pub mod ftdo;
+pub mod hgdo;
+
+use crate::model::{Nominal, V3};
+use crate::sim::integrator::BlockRate;
+use serde::{Deserialize, Serialize};
+
+pub use ftdo::{Ftdo, FtdoGains};
+pub use hgdo::{Hgdo, HgdoGains};
+
+/// Observer state: up to two 3-vectors (unused ones stay zero).
+pub type ObsState = [V3; 2];
+
+pub trait Observer {
+    /// Observer state at t = 0 given `υ(0)`.
+    fn initial_state(&self, nu0: &V3) -> ObsState;
+    /// The estimate `τ̂_d` (N, N, N·m).
+    fn estimate(&self, x: &ObsState, nu: &V3) -> V3;
+    /// d/dt of the state; `cd = Ĉ(υ)υ + D̂(υ)υ`, `tau` the control actually applied.
+    fn derivative(&self, x: &ObsState, nu: &V3, cd: &V3, tau: &V3) -> ObsState;
+    /// Names of the state vectors, for divergence messages.
+    fn state_names(&self) -> [&'static str; 2];
+    /// Whether the loop has an estimate at all (false for [`NoObserver`]).
+    fn has_estimate(&self) -> bool {
+        true
+    }
+    /// Fastest linear rates of this block, for the step-size warning.
+    fn rates(&self) -> Vec<BlockRate>;
+}
+
+/// Which observer a loop uses, with its gains. `"type"` selects it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ObserverConfig {
+    /// No observer: `τ̂_d = 0`.
+    None,
+    /// Finite-time disturbance observer, eq 5–7.
+    Ftdo(FtdoGains),
+    /// High-gain disturbance observer, eq 30.
+    Hgdo(HgdoGains),
+}
+
+impl ObserverConfig {
+    pub fn label(&self) -> &'static str {
+        match self {
+            ObserverConfig::None => "none",
+            ObserverConfig::Ftdo(_) => "FTDO",
+            ObserverConfig::Hgdo(_) => "HGDO",
+        }
+    }
+}
+
+/// The absent observer.
+#[derive(Clone, Debug, Default)]
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    fn initial_state(&self, _: &V3) -> ObsState {
+        [V3::zeros(); 2]
+    }
+    #[inline]
+    fn estimate(&self, _: &ObsState, _: &V3) -> V3 {
+        V3::zeros()
+    }
+    #[inline]
+    fn derivative(&self, _: &ObsState, _: &V3, _: &V3, _: &V3) -> ObsState {
+        [V3::zeros(); 2]
+    }
+    fn state_names(&self) -> [&'static str; 2] {
+        ["unused", "unused"]
+    }
+    fn has_estimate(&self) -> bool {
+        false
+    }
+    fn rates(&self) -> Vec<BlockRate> {
+        vec![]
+    }
+}
+
+/// Shared by the observers' constructors.
+pub(crate) fn nominal_mass(n: &Nominal) -> V3 {
+    n.m
+}

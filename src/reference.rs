@@ -1,0 +1,191 @@
+//! Reference trajectories `η_d(t)` with analytic first and second derivatives.
+//!
+//! The paper's Assumption 1 asks for a continuous reference with bounded first and second
+//! derivatives; the traditional backstepping controller (eq 31) needs `η̈_d` as well. Each
+//! reference here is smooth (C∞) and its heading is a continuous angle (SPEC 7.7: never
+//! wrapped), so `ψ_e = ψ − ψ_d` is meaningful over many laps.
+
+use crate::model::V3;
+use serde::{Deserialize, Serialize};
+
+/// A reference trajectory. `"type"` selects the shape.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Reference {
+    /// The paper's circle (eq 28): `x = cx + R cos(ω t)`, `y = cy + R sin(ω t)`,
+    /// `ψ = ω t + heading_offset`. Paper: `R = 2 m`, `ω = 0.25 rad/s`, offset `π/4 rad`, centre 0.
+    Circle {
+        /// Centre (m, m).
+        #[serde(default)]
+        center: [f64; 2],
+        /// Radius `R` (m), > 0.
+        radius: f64,
+        /// Angular rate `ω` (rad/s), any finite value; negative runs clockwise.
+        rate: f64,
+        /// Heading minus polar angle (rad).
+        heading_offset: f64,
+    },
+    /// A straight line at constant velocity: `(x, y) = start + velocity · t`; the heading is the
+    /// direction of travel plus `heading_offset` (just the offset when the velocity is 0).
+    Line {
+        /// Position at t = 0 (m, m).
+        start: [f64; 2],
+        /// Constant velocity (m/s, m/s).
+        velocity: [f64; 2],
+        /// Heading minus direction of travel (rad).
+        #[serde(default)]
+        heading_offset: f64,
+    },
+    /// A figure-eight (lemniscate of Gerono): `x = cx + Ax sin(ω t)`, `y = cy + Ay sin(2 ω t)`,
+    /// heading along the path plus `heading_offset`.
+    FigureEight {
+        /// Centre (m, m).
+        #[serde(default)]
+        center: [f64; 2],
+        /// Half-extents `Ax, Ay` (m), each > 0.
+        amplitude: [f64; 2],
+        /// Rate `ω` (rad/s), ≠ 0; one figure takes 2π/|ω| s.
+        rate: f64,
+        /// Heading minus direction of travel (rad).
+        #[serde(default)]
+        heading_offset: f64,
+    },
+}
+
+/// `η_d`, `η̇_d` and `η̈_d` at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RefSample {
+    pub eta: V3,
+    pub eta_dot: V3,
+    pub eta_ddot: V3,
+}
+
+impl Reference {
+    /// The paper's eq 28.
+    pub fn paper() -> Self {
+        Reference::Circle {
+            center: [0.0, 0.0],
+            radius: 2.0,
+            rate: 0.25,
+            heading_offset: std::f64::consts::FRAC_PI_4,
+        }
+    }
+
+    pub fn sample(&self, t: f64) -> RefSample {
+        match *self {
+            Reference::Circle { center, radius, rate, heading_offset } => {
+                let theta = rate * t;
+                let (s, c) = libm::sincos(theta);
+                let w2 = rate * rate;
+                RefSample {
+                    eta: V3::new(center[0] + radius * c, center[1] + radius * s, theta + heading_offset),
+                    eta_dot: V3::new(-radius * rate * s, radius * rate * c, rate),
+                    eta_ddot: V3::new(-radius * w2 * c, -radius * w2 * s, 0.0),
+                }
+            }
+            Reference::Line { start, velocity, heading_offset } => {
+                let heading = if velocity == [0.0, 0.0] { 0.0 } else { libm::atan2(velocity[1], velocity[0]) };
+                RefSample {
+                    eta: V3::new(start[0] + velocity[0] * t, start[1] + velocity[1] * t, heading + heading_offset),
+                    eta_dot: V3::new(velocity[0], velocity[1], 0.0),
+                    eta_ddot: V3::zeros(),
+                }
+            }
+            Reference::FigureEight { center, amplitude: [ax, ay], rate: w, heading_offset } => {
+                let theta = w * t;
+                let (s1, c1) = libm::sincos(theta);
+                let (s2, c2) = libm::sincos(2.0 * theta);
+                let (xd, yd) = (ax * w * c1, 2.0 * ay * w * c2);
+                let (xdd, ydd) = (-ax * w * w * s1, -4.0 * ay * w * w * s2);
+                let (xddd, yddd) = (-ax * w * w * w * c1, -8.0 * ay * w * w * w * c2);
+                // The tangent of this curve never points straight up for ω > 0 (ẋ = 0 forces
+                // ẏ = −2Ay ω), nor straight down for ω < 0, so cutting atan2 there gives a
+                // continuous heading without tracking laps.
+                let mut heading = libm::atan2(yd, xd);
+                if w > 0.0 && heading > std::f64::consts::FRAC_PI_2 {
+                    heading -= 2.0 * std::f64::consts::PI;
+                } else if w < 0.0 && heading < -std::f64::consts::FRAC_PI_2 {
+                    heading += 2.0 * std::f64::consts::PI;
+                }
+                let q = xd * xd + yd * yd;
+                let n = xd * ydd - yd * xdd;
+                let n_dot = xd * yddd - yd * xddd;
+                let q_dot = 2.0 * (xd * xdd + yd * ydd);
+                RefSample {
+                    eta: V3::new(center[0] + ax * s1, center[1] + ay * s2, heading + heading_offset),
+                    eta_dot: V3::new(xd, yd, n / q),
+                    eta_ddot: V3::new(xdd, ydd, (n_dot * q - n * q_dot) / (q * q)),
+                }
+            }
+        }
+    }
+
+    /// The fastest angular rate in the reference (rad/s), used to judge how smooth a control
+    /// signal driven by it should be.
+    pub fn max_frequency(&self) -> f64 {
+        match *self {
+            Reference::Circle { rate, .. } => rate.abs(),
+            Reference::Line { .. } => 0.0,
+            Reference::FigureEight { rate, .. } => 2.0 * rate.abs(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shapes() -> Vec<Reference> {
+        vec![
+            Reference::paper(),
+            Reference::Circle { center: [1.0, -2.0], radius: 3.0, rate: -0.4, heading_offset: 0.3 },
+            Reference::Line { start: [1.0, 2.0], velocity: [0.3, -0.2], heading_offset: 0.1 },
+            Reference::FigureEight { center: [0.0, 0.0], amplitude: [3.0, 1.5], rate: 0.2, heading_offset: 0.0 },
+            Reference::FigureEight { center: [1.0, 1.0], amplitude: [1.0, 2.0], rate: -0.5, heading_offset: 0.0 },
+        ]
+    }
+
+    #[test]
+    fn derivatives_match_central_differences() {
+        // Central differences with step h have truncation error h²/6 · |f'''| and rounding
+        // error ~ ε|f|/h. The tight turns of the 1 × 2 figure-eight have |ψ''''| ~ 1e2, so
+        // h = 1e-5 keeps truncation near 2e-9 and rounding (|f| ≤ 60) near 1e-9: 1e-7 is
+        // two orders above both.
+        let h = 1e-5;
+        for r in shapes() {
+            for k in 0..400 {
+                let t = 0.137 * k as f64;
+                let (a, b, c) = (r.sample(t - h), r.sample(t), r.sample(t + h));
+                let d1 = (c.eta - a.eta) / (2.0 * h);
+                let d2 = (c.eta_dot - a.eta_dot) / (2.0 * h);
+                assert!((d1 - b.eta_dot).amax() < 1e-7, "{r:?} t={t}: η̇ {d1} vs {}", b.eta_dot);
+                assert!((d2 - b.eta_ddot).amax() < 1e-7, "{r:?} t={t}: η̈ {d2} vs {}", b.eta_ddot);
+            }
+        }
+    }
+
+    #[test]
+    fn heading_is_continuous() {
+        // Over many figures, consecutive samples 10 ms apart may differ by at most
+        // |ψ̇| · 10 ms; a wrap would jump by 2π.
+        for r in shapes() {
+            let mut prev = r.sample(0.0);
+            for k in 1..100_000 {
+                let s = r.sample(k as f64 * 0.01);
+                let bound = 0.01 * prev.eta_dot.z.abs().max(s.eta_dot.z.abs()) * 1.5 + 1e-9;
+                assert!((s.eta.z - prev.eta.z).abs() <= bound, "{r:?}: jump at step {k}");
+                prev = s;
+            }
+        }
+    }
+
+    #[test]
+    fn paper_circle_is_eq28() {
+        let t = 7.3;
+        let s = Reference::paper().sample(t);
+        assert_eq!(s.eta.x, 2.0 * libm::cos(0.25 * t));
+        assert_eq!(s.eta.y, 2.0 * libm::sin(0.25 * t));
+        assert_eq!(s.eta.z, 0.25 * t + std::f64::consts::FRAC_PI_4);
+    }
+}

@@ -1,0 +1,7 @@
+//! Running a scenario: the closed-loop state and its derivative, the integrators, the
+//! recorder and the step/run API.
+
+pub mod closed_loop;
+pub mod integrator;
+pub mod recorder;
+pub mod simulation;

@@ -1,0 +1,407 @@
+//! The step/run API: a [`Simulation`] runs every loop of a [`Scenario`] on the same time grid,
+//! each loop with its own state, recorder, metrics and [`Status`].
+//!
+//! One step integrates the loop's whole state once (RK4 or Euler). The first RK4 stage is the
+//! evaluation at `(t_k, x_k)`, so the signals recorded and measured at step `k` come from it at
+//! no extra cost; the reference and the disturbance are evaluated once for the two mid-step
+//! stages and the end-of-step values are reused by the next step. Time is `t_k = k·dt`, never
+//! accumulated, and every transcendental function comes from `libm`: the same scenario gives
+//! the same bits on every platform, natively and in wasm.
+
+use crate::config::{ConfigError, ConfigWarning, LoopConfig, Scenario};
+use crate::control::{Bsmc, CfBsmc, Controller, ControllerConfig};
+use crate::disturbance::DisturbanceSignal;
+use crate::metrics::{LoopHead, LoopMetrics, MetricsAccumulator};
+use crate::model::{Nominal, Plant, V3};
+use crate::observer::{Ftdo, Hgdo, NoObserver, Observer, ObserverConfig};
+use crate::reference::Reference;
+use crate::sim::closed_loop::{self, ClosedLoop, Exo, StateVec};
+use crate::sim::integrator::{euler, rk4, BlockRate, Method, Stage};
+use crate::sim::recorder::{Recorder, BASE_CHANNELS, ESTIMATE_CHANNELS};
+use crate::validate::validate;
+use serde::{Deserialize, Serialize};
+
+/// Where a loop's run stands.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(tag = "state", rename_all = "snake_case")]
+pub enum Status {
+    Running,
+    Finished,
+    /// Stopped at time `t` (s) because of `cause`; results before `t` are kept.
+    Diverged { t: f64, cause: String },
+}
+
+impl Status {
+    pub fn is_running(&self) -> bool {
+        matches!(self, Status::Running)
+    }
+}
+
+/// One loop's run, type-erased so a scenario can mix observers and controllers.
+pub trait LoopRun: Send {
+    fn id(&self) -> &str;
+    /// Advances up to `n` steps; stops early when the run ends or diverges.
+    fn advance(&mut self, n: u64);
+    fn status(&self) -> &Status;
+    fn steps_done(&self) -> u64;
+    fn recorder(&self) -> Option<&Recorder>;
+    fn metrics(&self) -> LoopMetrics;
+    /// Recorded channel names, in CSV column order.
+    fn channel_names(&self) -> Vec<&'static str>;
+    /// Fastest linear rates of the loop's blocks, for the step-size warning.
+    fn rates(&self) -> Vec<BlockRate>;
+    /// The closed-loop state now.
+    fn state(&self) -> StateVec;
+}
+
+struct Run<O, C> {
+    id: String,
+    sys: ClosedLoop<O, C>,
+    reference: Reference,
+    disturbance: DisturbanceSignal,
+    method: Method,
+    dt: f64,
+    n_steps: u64,
+    k: u64,
+    x: StateVec,
+    control_every: Option<u64>,
+    held: Option<V3>,
+    exo_next: Option<Exo>,
+    bound: f64,
+    status: Status,
+    recorder: Option<Recorder>,
+    metrics: MetricsAccumulator,
+    head: LoopHead,
+}
+
+impl<O: Observer + Send, C: Controller + Send> Run<O, C> {
+    fn new(s: &Scenario, l: &LoopConfig, observer: O, controller: C, n_steps: u64, record: bool) -> Self {
+        let plant = Plant { nominal: Nominal::new(&s.plant.nominal), mu: s.plant.model_error };
+        let sys = ClosedLoop { plant, observer, controller };
+        let reference = s.reference.clone();
+        let disturbance = DisturbanceSignal::new(&s.disturbance);
+        let exo0 = Exo { reference: reference.sample(0.0), tau_do: disturbance.at(0.0) };
+        let x = sys.initial_state(&V3::from(s.initial.eta), &V3::from(s.initial.nu), &exo0);
+        let has_estimate = sys.observer.has_estimate();
+        let head = LoopHead {
+            id: l.id.clone(),
+            observer: l.observer.label().into(),
+            controller: l.controller.label().into(),
+            compensation: match &l.controller {
+                ControllerConfig::Proposed(g) => Some(g.compensation),
+                ControllerConfig::Traditional(_) => None,
+            },
+            stability: sys.controller.stability(),
+        };
+        let mut run = Self {
+            id: l.id.clone(),
+            reference,
+            disturbance,
+            method: s.integrator.method,
+            dt: s.integrator.dt,
+            n_steps,
+            k: 0,
+            x,
+            control_every: s.integrator.control_every(),
+            held: None,
+            exo_next: Some(exo0),
+            bound: s.divergence_bound,
+            status: Status::Running,
+            recorder: None,
+            metrics: MetricsAccumulator::new(&s.metrics, s.integrator.dt, n_steps, has_estimate),
+            head,
+            sys,
+        };
+        if record {
+            run.recorder = Some(Recorder::new(run.names(), n_steps, s.recorder.every));
+        }
+        run
+    }
+
+    fn names(&self) -> Vec<&'static str> {
+        let mut v: Vec<&'static str> = BASE_CHANNELS.to_vec();
+        if self.sys.observer.has_estimate() {
+            v.extend(ESTIMATE_CHANNELS);
+        }
+        for group in self.sys.controller.signal_names() {
+            v.extend(group);
+        }
+        v
+    }
+
+    fn exo_at(&self, t: f64) -> Exo {
+        Exo { reference: self.reference.sample(t), tau_do: self.disturbance.at(t) }
+    }
+
+    /// Evaluates at `(t_k, x_k)`, samples the controller if due, and records and measures
+    /// step `k`. Returns the first-stage derivative, or `None` if the outputs diverged.
+    fn observe(&mut self, k: u64, exo: &Exo) -> Option<StateVec> {
+        let t = k as f64 * self.dt;
+        let held = match self.control_every {
+            Some(m) if k % m != 0 => self.held,
+            _ => None,
+        };
+        let (k1, out) = self.sys.eval(exo, &self.x, held.as_ref());
+        if self.control_every.is_some() && held.is_none() {
+            self.held = Some(out.tau_law);
+        }
+        if let Some(i) = (0..3).find(|&i| !out.tau[i].is_finite() || !out.tau_d_hat[i].is_finite()) {
+            let what = if out.tau[i].is_finite() { "estimate τ̂_d" } else { "control τ" };
+            self.status = Status::Diverged { t, cause: format!("{what} is not finite in {}", crate::DOF[i]) };
+            return None;
+        }
+        let eta = closed_loop::eta(&self.x);
+        let nu = closed_loop::nu(&self.x);
+        let eta_e = eta - exo.reference.eta;
+        self.metrics.push(k, t, &eta_e, &out.tau, &(out.tau_d - out.tau_d_hat));
+        if let Some(rec) = &mut self.recorder {
+            if rec.keeps(k, self.n_steps) {
+                let mut row = [0.0; 40];
+                row[0] = t;
+                let mut at = 1;
+                let mut put = |v: &V3| {
+                    row[at..at + 3].copy_from_slice(v.as_slice());
+                    at += 3;
+                };
+                for v in [&eta, &exo.reference.eta, &eta_e, &nu, &out.tau, &out.tau_d] {
+                    put(v);
+                }
+                if self.sys.observer.has_estimate() {
+                    put(&out.tau_d_hat);
+                }
+                for v in out.signals.iter().take(self.sys.controller.signal_names().len()) {
+                    put(v);
+                }
+                rec.push(&row[..at]);
+            }
+        }
+        Some(k1)
+    }
+
+    /// Why `x` (at `exo`'s time) counts as diverged, if it does.
+    fn divergence(&self, x: &StateVec, exo: &Exo) -> Option<String> {
+        let name = |i| closed_loop::component_name(i, self.sys.observer.state_names(), self.sys.controller.state_names());
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Some(format!("state {} is {}", name(i), x[i]));
+        }
+        let eta_e = closed_loop::eta(x) - exo.reference.eta;
+        let nu = closed_loop::nu(x);
+        const E: [&str; 3] = ["e_x", "e_y", "e_psi"];
+        const N: [&str; 3] = ["u", "v", "r"];
+        for i in 0..3 {
+            if eta_e[i].abs() > self.bound {
+                return Some(format!("|{}| = {:.3e} exceeds the divergence bound {}", E[i], eta_e[i].abs(), self.bound));
+            }
+            if nu[i].abs() > self.bound {
+                return Some(format!("|{}| = {:.3e} exceeds the divergence bound {}", N[i], nu[i].abs(), self.bound));
+            }
+        }
+        None
+    }
+
+    fn step_once(&mut self) {
+        let k = self.k;
+        let exo0 = match self.exo_next.take() {
+            Some(e) => e,
+            None => self.exo_at(k as f64 * self.dt),
+        };
+        let Some(k1) = self.observe(k, &exo0) else { return };
+        let held = self.held;
+        let dt = self.dt;
+        let t1 = (k + 1) as f64 * dt;
+        let (x1, exo1) = match self.method {
+            Method::Rk4 => {
+                let mid = self.exo_at((k as f64 + 0.5) * dt);
+                let end = self.exo_at(t1);
+                let sys = &self.sys;
+                let x1 = rk4(&self.x, &k1, dt, |stage, xs| {
+                    let e = if stage == Stage::Mid { &mid } else { &end };
+                    sys.derivative(e, xs, held.as_ref())
+                });
+                (x1, end)
+            }
+            Method::Euler => (euler(&self.x, &k1, dt), self.exo_at(t1)),
+        };
+        if let Some(cause) = self.divergence(&x1, &exo1) {
+            self.status = Status::Diverged { t: t1, cause };
+            return;
+        }
+        self.x = x1;
+        self.k = k + 1;
+        if self.k == self.n_steps {
+            if self.observe(self.k, &exo1).is_some() {
+                self.status = Status::Finished;
+            }
+        } else {
+            self.exo_next = Some(exo1);
+        }
+    }
+}
+
+impl<O: Observer + Send, C: Controller + Send> LoopRun for Run<O, C> {
+    fn id(&self) -> &str {
+        &self.id
+    }
+
+    fn advance(&mut self, n: u64) {
+        for _ in 0..n {
+            if !self.status.is_running() {
+                break;
+            }
+            self.step_once();
+        }
+    }
+
+    fn status(&self) -> &Status {
+        &self.status
+    }
+
+    fn steps_done(&self) -> u64 {
+        self.k
+    }
+
+    fn recorder(&self) -> Option<&Recorder> {
+        self.recorder.as_ref()
+    }
+
+    fn metrics(&self) -> LoopMetrics {
+        self.metrics.finish(self.head.clone(), self.status.clone())
+    }
+
+    fn channel_names(&self) -> Vec<&'static str> {
+        self.names()
+    }
+
+    fn rates(&self) -> Vec<BlockRate> {
+        let mut r = self.sys.observer.rates();
+        r.extend(self.sys.controller.rates());
+        r
+    }
+
+    fn state(&self) -> StateVec {
+        self.x
+    }
+}
+
+/// Builds one loop's run: the six observer × controller pairings, each monomorphised so the
+/// derivative inlines into the integrator.
+pub(crate) fn build_loop(s: &Scenario, l: &LoopConfig, n_steps: u64, record: bool) -> Box<dyn LoopRun> {
+    let nominal = Nominal::new(&s.plant.nominal);
+    fn with<C: Controller + Send + 'static>(
+        s: &Scenario,
+        l: &LoopConfig,
+        nominal: &Nominal,
+        c: C,
+        n: u64,
+        record: bool,
+    ) -> Box<dyn LoopRun> {
+        match &l.observer {
+            ObserverConfig::None => Box::new(Run::new(s, l, NoObserver, c, n, record)),
+            ObserverConfig::Ftdo(g) => Box::new(Run::new(s, l, Ftdo::new(g, nominal), c, n, record)),
+            ObserverConfig::Hgdo(g) => Box::new(Run::new(s, l, Hgdo::new(g, nominal), c, n, record)),
+        }
+    }
+    match &l.controller {
+        ControllerConfig::Proposed(g) => with(s, l, &nominal, CfBsmc::new(g, &nominal), n_steps, record),
+        ControllerConfig::Traditional(g) => with(s, l, &nominal, Bsmc::new(g, &nominal), n_steps, record),
+    }
+}
+
+/// Options that do not change the numbers.
+#[derive(Clone, Copy, Debug)]
+pub struct SimOptions {
+    /// Keep trajectories in recorders (false: metrics only, as sweeps do).
+    pub record: bool,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self { record: true }
+    }
+}
+
+/// All loops of a scenario, stepped together.
+pub struct Simulation {
+    scenario: Scenario,
+    loops: Vec<Box<dyn LoopRun>>,
+    n_steps: u64,
+    warnings: Vec<ConfigWarning>,
+}
+
+impl Simulation {
+    /// Validates `scenario` and sets every loop at t = 0; the error names the first bad field.
+    pub fn new(scenario: Scenario) -> Result<Self, ConfigError> {
+        Self::with_options(scenario, SimOptions::default())
+    }
+
+    pub fn with_options(scenario: Scenario, opts: SimOptions) -> Result<Self, ConfigError> {
+        let report = validate(&scenario);
+        if let Some(e) = report.errors.into_iter().next() {
+            return Err(e);
+        }
+        let n_steps = scenario.integrator.steps() as u64;
+        let loops = scenario.loops.iter().map(|l| build_loop(&scenario, l, n_steps, opts.record)).collect();
+        Ok(Self { scenario, loops, n_steps, warnings: report.warnings })
+    }
+
+    /// Advances every running loop by up to `n` steps.
+    pub fn step(&mut self, n: u64) -> Status {
+        for l in &mut self.loops {
+            l.advance(n);
+        }
+        self.status()
+    }
+
+    /// Runs to the end (or until every loop has diverged).
+    pub fn run(&mut self) -> Status {
+        self.step(self.n_steps)
+    }
+
+    /// Simulated time reached (s): the furthest any loop has got.
+    pub fn time(&self) -> f64 {
+        self.steps_done() as f64 * self.scenario.integrator.dt
+    }
+
+    pub fn steps_done(&self) -> u64 {
+        self.loops.iter().map(|l| l.steps_done()).max().unwrap_or(0)
+    }
+
+    pub fn total_steps(&self) -> u64 {
+        self.n_steps
+    }
+
+    /// Running while any loop runs; then diverged if any loop diverged (the first one's time
+    /// and cause, prefixed by its id), else finished.
+    pub fn status(&self) -> Status {
+        if self.loops.iter().any(|l| l.status().is_running()) {
+            return Status::Running;
+        }
+        for l in &self.loops {
+            if let Status::Diverged { t, cause } = l.status() {
+                return Status::Diverged { t: *t, cause: format!("loop {}: {cause}", l.id()) };
+            }
+        }
+        Status::Finished
+    }
+
+    pub fn loops(&self) -> &[Box<dyn LoopRun>] {
+        &self.loops
+    }
+
+    pub fn get(&self, id: &str) -> Option<&dyn LoopRun> {
+        self.loops.iter().find(|l| l.id() == id).map(|b| b.as_ref())
+    }
+
+    pub fn metrics(&self) -> Vec<LoopMetrics> {
+        self.loops.iter().map(|l| l.metrics()).collect()
+    }
+
+    pub fn warnings(&self) -> &[ConfigWarning] {
+        &self.warnings
+    }
+
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+}

@@ -1,0 +1,247 @@
+//! Validation of a [`Scenario`]: every problem, each with its field path and allowed range;
+//! and warnings where a valid scenario may still misbehave (a step above a block's stability
+//! limit).
+
+use crate::config::{ConfigError, ConfigWarning, Scenario, MAX_LOOPS, MAX_STEPS, MAX_TERMS};
+use crate::control::ControllerConfig;
+use crate::disturbance::Disturbance;
+use crate::observer::ObserverConfig;
+use crate::reference::Reference;
+use crate::sim::integrator::step_limit;
+use crate::sim::recorder::{Recorder, MAX_RECORDED_VALUES};
+use crate::sim::simulation::build_loop;
+
+/// Errors and warnings of a scenario.
+#[derive(Debug, Default)]
+pub struct Report {
+    pub errors: Vec<ConfigError>,
+    pub warnings: Vec<ConfigWarning>,
+}
+
+struct Check<'a> {
+    errors: &'a mut Vec<ConfigError>,
+}
+
+fn fmt_num(x: f64) -> String {
+    format!("{x}")
+}
+
+impl Check<'_> {
+    fn fail(&mut self, path: &str, message: String) {
+        self.errors.push(ConfigError { path: path.to_string(), message });
+    }
+
+    /// Finite, then `ok(x)`; `range` describes what `ok` accepts.
+    fn num(&mut self, path: &str, x: f64, range: &str, ok: impl Fn(f64) -> bool) -> bool {
+        if !x.is_finite() {
+            self.fail(path, format!("must be a finite number {range}, got {}", fmt_num(x)));
+            false
+        } else if !ok(x) {
+            self.fail(path, format!("must be {range}, got {}", fmt_num(x)));
+            false
+        } else {
+            true
+        }
+    }
+
+    fn finite(&mut self, path: &str, x: f64) -> bool {
+        if x.is_finite() {
+            true
+        } else {
+            self.fail(path, format!("must be a finite number, got {}", fmt_num(x)));
+            false
+        }
+    }
+
+    fn each(&mut self, path: &str, v: &[f64], range: &str, ok: impl Fn(f64) -> bool + Copy) {
+        for (i, x) in v.iter().enumerate() {
+            self.num(&format!("{path}[{i}]"), *x, range, ok);
+        }
+    }
+
+    fn each_finite(&mut self, path: &str, v: &[f64]) {
+        for (i, x) in v.iter().enumerate() {
+            self.finite(&format!("{path}[{i}]"), *x);
+        }
+    }
+
+    fn gains(&mut self, path: &str, v: &[f64; 3]) {
+        self.each(path, v, "≥ 0", |x| x >= 0.0);
+    }
+}
+
+/// Checks every field of `s`.
+pub fn validate(s: &Scenario) -> Report {
+    let mut errors = Vec::new();
+    let mut c = Check { errors: &mut errors };
+
+    let n = &s.plant.nominal;
+    c.each("plant.nominal.m", &n.m, "> 0", |x| x > 0.0);
+    c.each("plant.nominal.d_non", &n.d_non, "≥ 0", |x| x >= 0.0);
+    c.each("plant.nominal.d_lin", &n.d_lin, "≥ 0", |x| x >= 0.0);
+    c.num("plant.model_error", s.plant.model_error, "> −1", |x| x > -1.0);
+    c.each_finite("initial.eta", &s.initial.eta);
+    c.each_finite("initial.nu", &s.initial.nu);
+
+    match &s.reference {
+        Reference::Circle { center, radius, rate, heading_offset } => {
+            c.each_finite("reference.center", center);
+            c.num("reference.radius", *radius, "> 0", |x| x > 0.0);
+            c.finite("reference.rate", *rate);
+            c.finite("reference.heading_offset", *heading_offset);
+        }
+        Reference::Line { start, velocity, heading_offset } => {
+            c.each_finite("reference.start", start);
+            c.each_finite("reference.velocity", velocity);
+            c.finite("reference.heading_offset", *heading_offset);
+        }
+        Reference::FigureEight { center, amplitude, rate, heading_offset } => {
+            c.each_finite("reference.center", center);
+            c.each("reference.amplitude", amplitude, "> 0", |x| x > 0.0);
+            c.num("reference.rate", *rate, "≠ 0", |x| x != 0.0);
+            c.finite("reference.heading_offset", *heading_offset);
+        }
+    }
+
+    match &s.disturbance {
+        Disturbance::Paper { scale } => {
+            c.finite("disturbance.scale", *scale);
+        }
+        Disturbance::Constant { value } => c.each_finite("disturbance.value", value),
+        Disturbance::Zero => {}
+        Disturbance::Sinusoids { scale, dofs } => {
+            c.finite("disturbance.scale", *scale);
+            for (i, d) in dofs.iter().enumerate() {
+                let p = format!("disturbance.dofs[{i}]");
+                c.finite(&format!("{p}.bias"), d.bias);
+                if d.terms.len() > MAX_TERMS {
+                    c.fail(&format!("{p}.terms"), format!("must have at most {MAX_TERMS} terms, got {}", d.terms.len()));
+                }
+                for (j, t) in d.terms.iter().enumerate() {
+                    let q = format!("{p}.terms[{j}]");
+                    c.finite(&format!("{q}.amplitude"), t.amplitude);
+                    c.num(&format!("{q}.frequency"), t.frequency, "≥ 0 (rad/s)", |x| x >= 0.0);
+                    c.finite(&format!("{q}.phase"), t.phase);
+                }
+            }
+        }
+    }
+
+    let ig = &s.integrator;
+    let dt_ok = c.num("integrator.dt", ig.dt, "> 0 (s)", |x| x > 0.0);
+    let t_ok = c.num("integrator.t_end", ig.t_end, "> 0 (s)", |x| x > 0.0);
+    let mut steps = None;
+    if dt_ok && t_ok {
+        let n = ig.steps();
+        if n > MAX_STEPS as f64 {
+            c.fail(
+                "integrator.dt",
+                format!("t_end / dt = {n:.0} steps; at most {MAX_STEPS} are allowed (use dt ≥ {} s)", ig.t_end / MAX_STEPS as f64),
+            );
+        } else {
+            steps = Some(n as u64);
+        }
+        if let Some(p) = ig.control_period {
+            if c.num("integrator.control_period", p, &format!("in [dt, t_end] = [{}, {}] s", ig.dt, ig.t_end), |x| {
+                x >= ig.dt * (1.0 - 1e-9) && x <= ig.t_end
+            }) {
+                let r = p / ig.dt;
+                if (r - r.round()).abs() > 1e-9 * r {
+                    c.fail("integrator.control_period", format!("must be a whole multiple of dt = {} s, got {p} s ({r} steps)", ig.dt));
+                }
+            }
+        }
+    }
+
+    if s.recorder.every < 1 {
+        c.fail("recorder.every", "must be ≥ 1 (steps)".into());
+    }
+    c.num("metrics.steady_window", s.metrics.steady_window, "in (0, 1]", |x| x > 0.0 && x <= 1.0);
+    c.num("metrics.band", s.metrics.band, "> 0", |x| x > 0.0);
+    c.num("metrics.estimation_band", s.metrics.estimation_band, "> 0", |x| x > 0.0);
+    c.num("divergence_bound", s.divergence_bound, "> 0", |x| x > 0.0);
+
+    if s.loops.is_empty() || s.loops.len() > MAX_LOOPS {
+        c.fail("loops", format!("must list 1 to {MAX_LOOPS} loops, got {}", s.loops.len()));
+    }
+    for (i, l) in s.loops.iter().enumerate() {
+        let p = format!("loops[{i}]");
+        let id_ok = !l.id.is_empty()
+            && l.id.len() <= 64
+            && l.id.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-');
+        if !id_ok {
+            c.fail(&format!("{p}.id"), format!("must be 1–64 characters from A–Z a–z 0–9 _ -, got {:?}", l.id));
+        } else if s.loops[..i].iter().any(|o| o.id == l.id) {
+            c.fail(&format!("{p}.id"), format!("must be unique, {:?} is used twice", l.id));
+        }
+        match &l.observer {
+            ObserverConfig::None => {}
+            ObserverConfig::Ftdo(g) => {
+                c.gains(&format!("{p}.observer.k1"), &g.k1);
+                c.gains(&format!("{p}.observer.k2"), &g.k2);
+                c.num(&format!("{p}.observer.beta1"), g.beta1, "in (0.5, 1)", |x| x > 0.5 && x < 1.0);
+                c.num(&format!("{p}.observer.beta2"), g.beta2, "in (1, 2)", |x| x > 1.0 && x < 2.0);
+            }
+            ObserverConfig::Hgdo(g) => {
+                c.each(&format!("{p}.observer.k"), &g.k, "> 0", |x| x > 0.0);
+            }
+        }
+        match &l.controller {
+            ControllerConfig::Proposed(g) => {
+                let q = format!("{p}.controller");
+                for (name, v) in [("k1", &g.k1), ("k2", &g.k2), ("k3", &g.k3), ("k4", &g.k4), ("rho1", &g.rho1), ("rho2", &g.rho2)] {
+                    c.gains(&format!("{q}.{name}"), v);
+                }
+                c.num(&format!("{q}.delta"), g.delta, "> 0", |x| x > 0.0);
+                c.num(&format!("{q}.lambda"), g.lambda, "in (0, 1)", |x| x > 0.0 && x < 1.0);
+                c.num(&format!("{q}.omega_n"), g.omega_n, "> 0 (rad/s)", |x| x > 0.0);
+            }
+            ControllerConfig::Traditional(g) => {
+                let q = format!("{p}.controller");
+                for (name, v) in [("k1", &g.k1), ("k2", &g.k2), ("k5", &g.k5)] {
+                    c.gains(&format!("{q}.{name}"), v);
+                }
+            }
+        }
+    }
+
+    let mut warnings = Vec::new();
+    if errors.is_empty() {
+        let n_steps = steps.unwrap_or(0);
+        let every = s.recorder.every;
+        let mut values: u64 = 0;
+        for l in &s.loops {
+            let lp = build_loop(s, l, n_steps, false);
+            values += Recorder::samples_for(n_steps, every) * lp.channel_names().len() as u64;
+            for rate in lp.rates() {
+                let limit = step_limit(s.integrator.method, rate.re, rate.im);
+                if s.integrator.dt > limit {
+                    warnings.push(ConfigWarning {
+                        path: "integrator.dt".into(),
+                        message: format!(
+                            "dt = {} s exceeds the {} stability estimate {:.3e} s of loop {}'s {}; the run may diverge",
+                            s.integrator.dt,
+                            s.integrator.method.label(),
+                            limit,
+                            l.id,
+                            rate.block
+                        ),
+                    });
+                }
+            }
+        }
+        if values > MAX_RECORDED_VALUES {
+            let per_every = values as f64 * every as f64;
+            let need = (per_every / MAX_RECORDED_VALUES as f64).ceil() as u64;
+            errors.push(ConfigError {
+                path: "recorder.every".into(),
+                message: format!(
+                    "keeping every {every} step(s) records {values} values ({} MiB) over {} loop(s), above the limit of {MAX_RECORDED_VALUES} values (512 MiB); use every ≥ {need}",
+                    values * 8 / (1 << 20),
+                    s.loops.len()
+                ),
+            });
+        }
+    }
+    Report { errors, warnings }
+}
