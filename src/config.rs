@@ -10,7 +10,7 @@ use crate::disturbance::Disturbance;
 use crate::metrics::MetricsConfig;
 use crate::model::VehicleParams;
 use crate::observer::{FtdoGains, HgdoGains, ObserverConfig};
-use crate::reference::Reference;
+use crate::reference::{FigureEight, Line, Reference};
 use crate::sim::integrator::Method;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -169,10 +169,79 @@ impl fmt::Display for ConfigWarning {
     }
 }
 
-/// Parses a scenario from JSON; errors name the field path.
+/// Parses a scenario from JSON text; errors name the field path (and the line and column).
 pub fn from_json(text: &str) -> Result<Scenario, ConfigError> {
     let de = &mut serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(de).map_err(|e| ConfigError { path: e.path().to_string().replace("?", ""), message: e.inner().to_string() })
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        serde_json::from_str::<serde_json::Value>(text)
+            .ok()
+            .and_then(|v| refine(&v, &path))
+            .unwrap_or_else(|| ConfigError { path: clean_path(&path), message: e.inner().to_string() })
+    })
+}
+
+/// Parses a scenario from an already-parsed JSON value (as the wasm API receives it).
+pub fn from_value(v: &serde_json::Value) -> Result<Scenario, ConfigError> {
+    serde_path_to_error::deserialize(v).map_err(|e| {
+        let path = e.path().to_string();
+        refine(v, &path).unwrap_or_else(|| ConfigError { path: clean_path(&path), message: e.inner().to_string() })
+    })
+}
+
+fn clean_path(p: &str) -> String {
+    if p == "." {
+        String::new()
+    } else {
+        p.replace('?', "")
+    }
+}
+
+/// Serde reports an error inside an internally tagged enum (`{"type": …, …}`) at the enum,
+/// because it buffers the variant's fields. Deserialising that variant's payload on its own
+/// recovers the inner path, e.g. `loops[0].controller.compensation` instead of
+/// `loops[0].controller`.
+pub(crate) fn refine(root: &serde_json::Value, path: &str) -> Option<ConfigError> {
+    use serde::de::DeserializeOwned;
+    use serde_json::Value;
+    fn inner<T: DeserializeOwned>(v: Value, at: &str) -> Option<ConfigError> {
+        serde_path_to_error::deserialize::<_, T>(v).err().map(|e| {
+            let sub = clean_path(&e.path().to_string());
+            ConfigError { path: if sub.is_empty() { at.to_string() } else { format!("{at}.{sub}") }, message: e.inner().to_string() }
+        })
+    }
+    let mut node = root;
+    for seg in path.split('.').filter(|s| !s.is_empty()) {
+        let (name, idx) = match seg.find('[') {
+            Some(i) => (&seg[..i], seg[i + 1..seg.len() - 1].parse::<usize>().ok()),
+            None => (seg, None),
+        };
+        node = node.get(name)?;
+        if let Some(i) = idx {
+            node = node.get(i)?;
+        }
+    }
+    let obj = node.as_object()?;
+    let ty = obj.get("type")?.as_str()?;
+    let mut payload = obj.clone();
+    payload.remove("type");
+    let payload = Value::Object(payload);
+    let kind = path.rsplit('.').next()?;
+    use crate::disturbance as d;
+    use crate::reference as r;
+    match (kind, ty) {
+        ("reference", "circle") => inner::<r::Circle>(payload, path),
+        ("reference", "line") => inner::<r::Line>(payload, path),
+        ("reference", "figure_eight") => inner::<r::FigureEight>(payload, path),
+        ("disturbance", "paper") => inner::<d::PaperDisturbance>(payload, path),
+        ("disturbance", "constant") => inner::<d::ConstantDisturbance>(payload, path),
+        ("disturbance", "sinusoids") => inner::<d::SinusoidsDisturbance>(payload, path),
+        ("observer", "ftdo") => inner::<FtdoGains>(payload, path),
+        ("observer", "hgdo") => inner::<HgdoGains>(payload, path),
+        ("controller", "proposed") => inner::<CfBsmcGains>(payload, path),
+        ("controller", "traditional") => inner::<BsmcGains>(payload, path),
+        _ => None,
+    }
 }
 
 impl Scenario {
@@ -188,7 +257,7 @@ impl Scenario {
             plant: PlantConfig { nominal: VehicleParams::default(), model_error: mu },
             initial: InitialState { eta: [1.8, 0.2, 0.0], nu: [0.0; 3] },
             reference: Reference::paper(),
-            disturbance: Disturbance::Paper { scale: a },
+            disturbance: Disturbance::paper(a),
             integrator: IntegratorConfig { method: Method::Rk4, dt: 1e-3, t_end: 100.0, control_period: None },
             recorder: RecorderConfig { every: 10 },
             metrics: MetricsConfig::default(),
@@ -208,7 +277,7 @@ impl Scenario {
             "figure_eight" => {
                 let mut s = Self::paper_case(1);
                 s.name = "Figure-eight 4 m × 2 m at 0.1 rad/s, case 1 plant and gains".into();
-                s.reference = Reference::FigureEight { center: [0.0, 0.0], amplitude: [2.0, 1.0], rate: 0.1, heading_offset: 0.0 };
+                s.reference = Reference::FigureEight(FigureEight { center: [0.0, 0.0], amplitude: [2.0, 1.0], rate: 0.1, heading_offset: 0.0 });
                 s.initial.eta = [0.2, -0.2, 0.0];
                 s.integrator.t_end = 126.0;
                 Some(s)
@@ -216,7 +285,7 @@ impl Scenario {
             "line" => {
                 let mut s = Self::paper_case(1);
                 s.name = "Straight line at 0.2 m/s, case 1 plant and gains".into();
-                s.reference = Reference::Line { start: [0.0, 0.0], velocity: [0.2, 0.1], heading_offset: 0.0 };
+                s.reference = Reference::Line(Line { start: [0.0, 0.0], velocity: [0.2, 0.1], heading_offset: 0.0 });
                 s.initial.eta = [0.3, -0.2, 0.0];
                 s.integrator.t_end = 60.0;
                 Some(s)
@@ -241,7 +310,7 @@ pub fn paper_loops() -> Vec<LoopConfig> {
         },
         LoopConfig {
             id: "traditional_bsmc".into(),
-            observer: ObserverConfig::None,
+            observer: ObserverConfig::None {},
             controller: ControllerConfig::Traditional(BsmcGains::default()),
         },
     ]

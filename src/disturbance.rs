@@ -12,23 +12,51 @@ use std::f64::consts::PI;
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Disturbance {
-    /// Eq 29 times `scale` (the paper's `a`: 1 in case 1, 2 in case 2).
-    Paper {
-        /// Scale `a` (dimensionless), finite.
-        scale: f64,
-    },
-    /// A constant `τ_do` (N, N, N·m).
-    Constant { value: [f64; 3] },
+    /// Eq 29 times `scale`.
+    Paper(PaperDisturbance),
+    /// A constant `τ_do`.
+    Constant(ConstantDisturbance),
     /// No external disturbance.
-    Zero,
-    /// `scale · (bias_i + Σ_j amplitude_j · f_j(frequency_j t + phase_j))` per DOF, `f = sin | cos`.
-    Sinusoids {
-        /// Overall scale (dimensionless).
-        #[serde(default = "one")]
-        scale: f64,
-        /// Surge, sway and yaw components.
-        dofs: [DofSignal; 3],
-    },
+    Zero {},
+    /// A general sum of sinusoids per DOF.
+    Sinusoids(SinusoidsDisturbance),
+}
+
+/// Eq 29 times `scale` (the paper's `a`: 1 in case 1, 2 in case 2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct PaperDisturbance {
+    /// Scale `a` (dimensionless), finite.
+    pub scale: f64,
+}
+
+/// A constant `τ_do`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct ConstantDisturbance {
+    /// `τ_do` (N, N, N·m).
+    pub value: [f64; 3],
+}
+
+/// `scale · (bias_i + Σ_j amplitude_j · f_j(frequency_j t + phase_j))` per DOF, `f = sin | cos`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidsDisturbance {
+    /// Overall scale (dimensionless).
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// Surge, sway and yaw components.
+    pub dofs: [DofSignal; 3],
+}
+
+impl Disturbance {
+    /// The paper's eq 29 scaled by `a`.
+    pub fn paper(a: f64) -> Self {
+        Disturbance::Paper(PaperDisturbance { scale: a })
+    }
 }
 
 fn one() -> f64 {
@@ -102,10 +130,10 @@ impl DisturbanceSignal {
     pub fn new(d: &Disturbance) -> Self {
         let flat = |v: [f64; 3]| v.map(|bias| DofSignal { bias, terms: vec![] });
         match d {
-            Disturbance::Paper { scale } => Self { scale: *scale, dofs: eq29_dofs() },
-            Disturbance::Constant { value } => Self { scale: 1.0, dofs: flat(*value) },
-            Disturbance::Zero => Self { scale: 1.0, dofs: flat([0.0; 3]) },
-            Disturbance::Sinusoids { scale, dofs } => Self { scale: *scale, dofs: dofs.clone() },
+            Disturbance::Paper(p) => Self { scale: p.scale, dofs: eq29_dofs() },
+            Disturbance::Constant(c) => Self { scale: 1.0, dofs: flat(c.value) },
+            Disturbance::Zero {} => Self { scale: 1.0, dofs: flat([0.0; 3]) },
+            Disturbance::Sinusoids(d) => Self { scale: d.scale, dofs: d.dofs.clone() },
         }
     }
 
@@ -139,7 +167,7 @@ mod tests {
     #[test]
     fn paper_signal_is_eq29_scaled() {
         let a = 2.0;
-        let d = DisturbanceSignal::new(&Disturbance::Paper { scale: a });
+        let d = DisturbanceSignal::new(&Disturbance::paper(a));
         for k in 0..100 {
             let t = 0.77 * k as f64;
             let expect = V3::new(
@@ -155,8 +183,8 @@ mod tests {
 
     #[test]
     fn constant_and_zero() {
-        let c = DisturbanceSignal::new(&Disturbance::Constant { value: [1.0, -2.0, 0.5] });
+        let c = DisturbanceSignal::new(&Disturbance::Constant(ConstantDisturbance { value: [1.0, -2.0, 0.5] }));
         assert_eq!(c.at(3.0), V3::new(1.0, -2.0, 0.5));
-        assert_eq!(DisturbanceSignal::new(&Disturbance::Zero).at(5.0), V3::zeros());
+        assert_eq!(DisturbanceSignal::new(&Disturbance::Zero {}).at(5.0), V3::zeros());
     }
 }

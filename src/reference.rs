@@ -13,44 +13,59 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Reference {
-    /// The paper's circle (eq 28): `x = cx + R cos(ω t)`, `y = cy + R sin(ω t)`,
-    /// `ψ = ω t + heading_offset`. Paper: `R = 2 m`, `ω = 0.25 rad/s`, offset `π/4 rad`, centre 0.
-    Circle {
-        /// Centre (m, m).
-        #[serde(default)]
-        center: [f64; 2],
-        /// Radius `R` (m), > 0.
-        radius: f64,
-        /// Angular rate `ω` (rad/s), any finite value; negative runs clockwise.
-        rate: f64,
-        /// Heading minus polar angle (rad).
-        heading_offset: f64,
-    },
-    /// A straight line at constant velocity: `(x, y) = start + velocity · t`; the heading is the
-    /// direction of travel plus `heading_offset` (just the offset when the velocity is 0).
-    Line {
-        /// Position at t = 0 (m, m).
-        start: [f64; 2],
-        /// Constant velocity (m/s, m/s).
-        velocity: [f64; 2],
-        /// Heading minus direction of travel (rad).
-        #[serde(default)]
-        heading_offset: f64,
-    },
-    /// A figure-eight (lemniscate of Gerono): `x = cx + Ax sin(ω t)`, `y = cy + Ay sin(2 ω t)`,
-    /// heading along the path plus `heading_offset`.
-    FigureEight {
-        /// Centre (m, m).
-        #[serde(default)]
-        center: [f64; 2],
-        /// Half-extents `Ax, Ay` (m), each > 0.
-        amplitude: [f64; 2],
-        /// Rate `ω` (rad/s), ≠ 0; one figure takes 2π/|ω| s.
-        rate: f64,
-        /// Heading minus direction of travel (rad).
-        #[serde(default)]
-        heading_offset: f64,
-    },
+    Circle(Circle),
+    Line(Line),
+    FigureEight(FigureEight),
+}
+
+/// The paper's circle (eq 28): `x = cx + R cos(ω t)`, `y = cy + R sin(ω t)`,
+/// `ψ = ω t + heading_offset`. Paper: `R = 2 m`, `ω = 0.25 rad/s`, offset `π/4 rad`, centre 0.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct Circle {
+    /// Centre (m, m).
+    #[serde(default)]
+    pub center: [f64; 2],
+    /// Radius `R` (m), > 0.
+    pub radius: f64,
+    /// Angular rate `ω` (rad/s), any finite value; negative runs clockwise.
+    pub rate: f64,
+    /// Heading minus polar angle (rad).
+    pub heading_offset: f64,
+}
+
+/// A straight line at constant velocity: `(x, y) = start + velocity · t`; the heading is the
+/// direction of travel plus `heading_offset` (just the offset when the velocity is 0).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct Line {
+    /// Position at t = 0 (m, m).
+    pub start: [f64; 2],
+    /// Constant velocity (m/s, m/s).
+    pub velocity: [f64; 2],
+    /// Heading minus direction of travel (rad).
+    #[serde(default)]
+    pub heading_offset: f64,
+}
+
+/// A figure-eight (lemniscate of Gerono): `x = cx + Ax sin(ω t)`, `y = cy + Ay sin(2 ω t)`,
+/// heading along the path plus `heading_offset`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct FigureEight {
+    /// Centre (m, m).
+    #[serde(default)]
+    pub center: [f64; 2],
+    /// Half-extents `Ax, Ay` (m), each > 0.
+    pub amplitude: [f64; 2],
+    /// Rate `ω` (rad/s), ≠ 0; one figure takes 2π/|ω| s.
+    pub rate: f64,
+    /// Heading minus direction of travel (rad).
+    #[serde(default)]
+    pub heading_offset: f64,
 }
 
 /// `η_d`, `η̇_d` and `η̈_d` at one instant.
@@ -64,17 +79,12 @@ pub struct RefSample {
 impl Reference {
     /// The paper's eq 28.
     pub fn paper() -> Self {
-        Reference::Circle {
-            center: [0.0, 0.0],
-            radius: 2.0,
-            rate: 0.25,
-            heading_offset: std::f64::consts::FRAC_PI_4,
-        }
+        Reference::Circle(Circle { center: [0.0, 0.0], radius: 2.0, rate: 0.25, heading_offset: std::f64::consts::FRAC_PI_4 })
     }
 
     pub fn sample(&self, t: f64) -> RefSample {
-        match *self {
-            Reference::Circle { center, radius, rate, heading_offset } => {
+        match self {
+            &Reference::Circle(Circle { center, radius, rate, heading_offset }) => {
                 let theta = rate * t;
                 let (s, c) = libm::sincos(theta);
                 let w2 = rate * rate;
@@ -84,7 +94,7 @@ impl Reference {
                     eta_ddot: V3::new(-radius * w2 * c, -radius * w2 * s, 0.0),
                 }
             }
-            Reference::Line { start, velocity, heading_offset } => {
+            &Reference::Line(Line { start, velocity, heading_offset }) => {
                 let heading = if velocity == [0.0, 0.0] { 0.0 } else { libm::atan2(velocity[1], velocity[0]) };
                 RefSample {
                     eta: V3::new(start[0] + velocity[0] * t, start[1] + velocity[1] * t, heading + heading_offset),
@@ -92,7 +102,7 @@ impl Reference {
                     eta_ddot: V3::zeros(),
                 }
             }
-            Reference::FigureEight { center, amplitude: [ax, ay], rate: w, heading_offset } => {
+            &Reference::FigureEight(FigureEight { center, amplitude: [ax, ay], rate: w, heading_offset }) => {
                 let theta = w * t;
                 let (s1, c1) = libm::sincos(theta);
                 let (s2, c2) = libm::sincos(2.0 * theta);
@@ -124,10 +134,10 @@ impl Reference {
     /// The fastest angular rate in the reference (rad/s), used to judge how smooth a control
     /// signal driven by it should be.
     pub fn max_frequency(&self) -> f64 {
-        match *self {
-            Reference::Circle { rate, .. } => rate.abs(),
-            Reference::Line { .. } => 0.0,
-            Reference::FigureEight { rate, .. } => 2.0 * rate.abs(),
+        match self {
+            Reference::Circle(c) => c.rate.abs(),
+            Reference::Line(_) => 0.0,
+            Reference::FigureEight(f) => 2.0 * f.rate.abs(),
         }
     }
 }
@@ -139,10 +149,10 @@ mod tests {
     fn shapes() -> Vec<Reference> {
         vec![
             Reference::paper(),
-            Reference::Circle { center: [1.0, -2.0], radius: 3.0, rate: -0.4, heading_offset: 0.3 },
-            Reference::Line { start: [1.0, 2.0], velocity: [0.3, -0.2], heading_offset: 0.1 },
-            Reference::FigureEight { center: [0.0, 0.0], amplitude: [3.0, 1.5], rate: 0.2, heading_offset: 0.0 },
-            Reference::FigureEight { center: [1.0, 1.0], amplitude: [1.0, 2.0], rate: -0.5, heading_offset: 0.0 },
+            Reference::Circle(Circle { center: [1.0, -2.0], radius: 3.0, rate: -0.4, heading_offset: 0.3 }),
+            Reference::Line(Line { start: [1.0, 2.0], velocity: [0.3, -0.2], heading_offset: 0.1 }),
+            Reference::FigureEight(FigureEight { center: [0.0, 0.0], amplitude: [3.0, 1.5], rate: 0.2, heading_offset: 0.0 }),
+            Reference::FigureEight(FigureEight { center: [1.0, 1.0], amplitude: [1.0, 2.0], rate: -0.5, heading_offset: 0.0 }),
         ]
     }
 

@@ -6,7 +6,7 @@ use crate::config::{ConfigError, ConfigWarning, Scenario, MAX_LOOPS, MAX_STEPS, 
 use crate::control::ControllerConfig;
 use crate::disturbance::Disturbance;
 use crate::observer::ObserverConfig;
-use crate::reference::Reference;
+use crate::reference::{Circle, FigureEight, Line, Reference};
 use crate::sim::integrator::step_limit;
 use crate::sim::recorder::{Recorder, MAX_RECORDED_VALUES};
 use crate::sim::simulation::build_loop;
@@ -84,18 +84,18 @@ pub fn validate(s: &Scenario) -> Report {
     c.each_finite("initial.nu", &s.initial.nu);
 
     match &s.reference {
-        Reference::Circle { center, radius, rate, heading_offset } => {
+        Reference::Circle(Circle { center, radius, rate, heading_offset }) => {
             c.each_finite("reference.center", center);
             c.num("reference.radius", *radius, "> 0", |x| x > 0.0);
             c.finite("reference.rate", *rate);
             c.finite("reference.heading_offset", *heading_offset);
         }
-        Reference::Line { start, velocity, heading_offset } => {
+        Reference::Line(Line { start, velocity, heading_offset }) => {
             c.each_finite("reference.start", start);
             c.each_finite("reference.velocity", velocity);
             c.finite("reference.heading_offset", *heading_offset);
         }
-        Reference::FigureEight { center, amplitude, rate, heading_offset } => {
+        Reference::FigureEight(FigureEight { center, amplitude, rate, heading_offset }) => {
             c.each_finite("reference.center", center);
             c.each("reference.amplitude", amplitude, "> 0", |x| x > 0.0);
             c.num("reference.rate", *rate, "≠ 0", |x| x != 0.0);
@@ -104,14 +104,14 @@ pub fn validate(s: &Scenario) -> Report {
     }
 
     match &s.disturbance {
-        Disturbance::Paper { scale } => {
-            c.finite("disturbance.scale", *scale);
+        Disturbance::Paper(p) => {
+            c.finite("disturbance.scale", p.scale);
         }
-        Disturbance::Constant { value } => c.each_finite("disturbance.value", value),
-        Disturbance::Zero => {}
-        Disturbance::Sinusoids { scale, dofs } => {
-            c.finite("disturbance.scale", *scale);
-            for (i, d) in dofs.iter().enumerate() {
+        Disturbance::Constant(k) => c.each_finite("disturbance.value", &k.value),
+        Disturbance::Zero {} => {}
+        Disturbance::Sinusoids(sd) => {
+            c.finite("disturbance.scale", sd.scale);
+            for (i, d) in sd.dofs.iter().enumerate() {
                 let p = format!("disturbance.dofs[{i}]");
                 c.finite(&format!("{p}.bias"), d.bias);
                 if d.terms.len() > MAX_TERMS {
@@ -175,7 +175,7 @@ pub fn validate(s: &Scenario) -> Report {
             c.fail(&format!("{p}.id"), format!("must be unique, {:?} is used twice", l.id));
         }
         match &l.observer {
-            ObserverConfig::None => {}
+            ObserverConfig::None {} => {}
             ObserverConfig::Ftdo(g) => {
                 c.gains(&format!("{p}.observer.k1"), &g.k1);
                 c.gains(&format!("{p}.observer.k2"), &g.k2);

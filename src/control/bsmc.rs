@@ -138,7 +138,7 @@ mod tests {
             controller: Bsmc::new(&BsmcGains::default(), &nominal),
         };
         let reference = Reference::paper();
-        let dist = DisturbanceSignal::new(&Disturbance::Paper { scale: 1.0 });
+        let dist = DisturbanceSignal::new(&Disturbance::paper(1.0));
         let exo = |t: f64| Exo { reference: reference.sample(t), tau_do: dist.at(t) };
         let virt = |x: &StateVec, t: f64| {
             let e = exo(t);

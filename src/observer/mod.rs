@@ -40,7 +40,7 @@ pub trait Observer {
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ObserverConfig {
     /// No observer: `τ̂_d = 0`.
-    None,
+    None {},
     /// Finite-time disturbance observer, eq 5–7.
     Ftdo(FtdoGains),
     /// High-gain disturbance observer, eq 30.
@@ -50,7 +50,7 @@ pub enum ObserverConfig {
 impl ObserverConfig {
     pub fn label(&self) -> &'static str {
         match self {
-            ObserverConfig::None => "none",
+            ObserverConfig::None {} => "none",
             ObserverConfig::Ftdo(_) => "FTDO",
             ObserverConfig::Hgdo(_) => "HGDO",
         }

@@ -297,7 +297,7 @@ pub(crate) fn build_loop(s: &Scenario, l: &LoopConfig, n_steps: u64, record: boo
         record: bool,
     ) -> Box<dyn LoopRun> {
         match &l.observer {
-            ObserverConfig::None => Box::new(Run::new(s, l, NoObserver, c, n, record)),
+            ObserverConfig::None {} => Box::new(Run::new(s, l, NoObserver, c, n, record)),
             ObserverConfig::Ftdo(g) => Box::new(Run::new(s, l, Ftdo::new(g, nominal), c, n, record)),
             ObserverConfig::Hgdo(g) => Box::new(Run::new(s, l, Hgdo::new(g, nominal), c, n, record)),
         }
