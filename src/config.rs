@@ -189,7 +189,7 @@ pub fn from_value(v: &serde_json::Value) -> Result<Scenario, ConfigError> {
     })
 }
 
-fn clean_path(p: &str) -> String {
+pub(crate) fn clean_path(p: &str) -> String {
     if p == "." {
         String::new()
     } else {

@@ -27,6 +27,8 @@ pub mod reference;
 pub mod report;
 pub mod sim;
 pub mod validate;
+#[cfg(feature = "wasm")]
+pub mod wasm;
 
 /// Degree-of-freedom names, in vector order.
 pub const DOF: [&str; 3] = ["surge", "sway", "yaw"];

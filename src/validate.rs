@@ -12,7 +12,8 @@ use crate::sim::recorder::{Recorder, MAX_RECORDED_VALUES};
 use crate::sim::simulation::build_loop;
 
 /// Errors and warnings of a scenario.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
 pub struct Report {
     pub errors: Vec<ConfigError>,
     pub warnings: Vec<ConfigWarning>,

@@ -27,7 +27,7 @@ fn final_state(s: &Scenario, dt: f64) -> Vec<f64> {
     let mut sim = Simulation::with_options(s, SimOptions { record: false }).unwrap();
     sim.run();
     assert!(matches!(sim.status(), rov_sim::Status::Finished));
-    sim.loops()[0].state().as_slice().to_vec()
+    sim.loops()[0].state()
 }
 
 fn diff(a: &[f64], b: &[f64]) -> f64 {

@@ -53,8 +53,8 @@ fn two_runs_are_bit_identical() {
             assert_eq!(na, nb);
             assert!(ca.iter().zip(cb).all(|(x, y)| x.to_bits() == y.to_bits()), "channel {na} differs");
         }
-        assert_eq!(la.state().as_slice().iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-                   lb.state().as_slice().iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        let bits = |v: Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(la.state()), bits(lb.state()));
         assert_eq!(format!("{:?}", la.metrics()), format!("{:?}", lb.metrics()));
     }
 }
@@ -110,4 +110,37 @@ fn compensation_readings_differ_only_when_active() {
     assert!(phi.iter().any(|p| p.abs() > 1e-6));
     let m = act.metrics();
     assert_eq!(m[0].compensation, Some(rov_sim::control::Compensation::Active));
+}
+
+#[test]
+fn recorded_channels_mean_what_they_say() {
+    use rov_sim::disturbance::DisturbanceSignal;
+    use rov_sim::model::{j_matrix, V3};
+    let mut s = Scenario::paper_case(2);
+    s.integrator.t_end = 3.0;
+    s.recorder.every = 1;
+    let sim = run(s.clone());
+    let dist = DisturbanceSignal::new(&s.disturbance);
+    let mu = s.plant.model_error;
+    for l in sim.loops() {
+        let rec = l.recorder().unwrap();
+        let ch = |n: &str| rec.channel(n).unwrap_or_else(|| panic!("{} has no {n}", l.id()));
+        let (t, x, y, psi, u, v, r) = (ch("t"), ch("x"), ch("y"), ch("psi"), ch("u"), ch("v"), ch("r"));
+        for k in 0..t.len() {
+            assert_eq!(t[k], k as f64 * 1e-3);
+            let d = s.reference.sample(t[k]);
+            assert_eq!([ch("x_d")[k], ch("y_d")[k], ch("psi_d")[k]], [d.eta.x, d.eta.y, d.eta.z]);
+            assert_eq!([ch("e_x")[k], ch("e_y")[k], ch("e_psi")[k]], [x[k] - d.eta.x, y[k] - d.eta.y, psi[k] - d.eta.z]);
+            // τ_d = (τ_do − μτ)/(1 + μ), eq 4, from the recorded τ.
+            let tau = V3::new(ch("tau_u")[k], ch("tau_v")[k], ch("tau_r")[k]);
+            let tau_d = (dist.at(t[k]) - tau * mu) / (1.0 + mu);
+            assert_eq!([ch("taud_u")[k], ch("taud_v")[k], ch("taud_r")[k]], [tau_d.x, tau_d.y, tau_d.z]);
+            // η̇ = J(ψ)υ: a central difference over ±1 ms matches to O(h²·|η'''|) ≲ 1e-5.
+            if k > 0 && k + 1 < t.len() {
+                let fd = V3::new(x[k + 1] - x[k - 1], y[k + 1] - y[k - 1], psi[k + 1] - psi[k - 1]) / 2e-3;
+                let jv = j_matrix(psi[k]) * V3::new(u[k], v[k], r[k]);
+                assert!((fd - jv).amax() < 1e-4, "{} t = {}: {fd} vs {jv}", l.id(), t[k]);
+            }
+        }
+    }
 }

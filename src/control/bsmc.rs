@@ -80,6 +80,7 @@ impl Bsmc {
 }
 
 impl Controller for Bsmc {
+    const DIM: usize = 3;
     fn initial_state(&self, _: &StageCtx) -> CtrlState {
         [V3::zeros(); 4]
     }
@@ -121,7 +122,7 @@ mod tests {
     use crate::model::{Nominal, Plant, VehicleParams};
     use crate::observer::NoObserver;
     use crate::reference::Reference;
-    use crate::sim::closed_loop::{self, ClosedLoop, Exo, StateVec};
+    use crate::sim::closed_loop::{ClosedLoop, Exo, StateVec};
     use crate::sim::integrator::{rk4, Stage};
 
     #[test]
@@ -132,18 +133,15 @@ mod tests {
         // reaches ~1e2 (rates up to k5 = 10 1/s on O(1) errors), so truncation reaches ~2e-7 at
         // h = 1e-4. A missing term (e.g. r·dJᵀ/dψ·w, of size ~0.25·|w|) would be off by > 1e-2.
         let nominal = Nominal::new(&VehicleParams::default());
-        let sys = ClosedLoop {
-            plant: Plant { nominal: nominal.clone(), mu: 0.1 },
-            observer: NoObserver,
-            controller: Bsmc::new(&BsmcGains::default(), &nominal),
-        };
+        let sys: ClosedLoop<_, _, 9> =
+            ClosedLoop::new(Plant { nominal: nominal.clone(), mu: 0.1 }, NoObserver, Bsmc::new(&BsmcGains::default(), &nominal));
         let reference = Reference::paper();
         let dist = DisturbanceSignal::new(&Disturbance::paper(1.0));
         let exo = |t: f64| Exo { reference: reference.sample(t), tau_do: dist.at(t) };
-        let virt = |x: &StateVec, t: f64| {
+        let virt = |x: &StateVec<9>, t: f64| {
             let e = exo(t);
             let c = sys.stage_ctx(&e, x);
-            let (_, _, v, v_dot) = sys.controller.virtual_control(&c, &closed_loop::ctrl(x, 0));
+            let (_, _, v, v_dot) = sys.controller.virtual_control(&c, &sys.ctrl(x, 0));
             (v, v_dot)
         };
         let h = 1e-4;

@@ -166,6 +166,7 @@ impl CfBsmc {
 }
 
 impl Controller for CfBsmc {
+    const DIM: usize = 12;
     fn initial_state(&self, c: &StageCtx) -> CtrlState {
         let (_, _, nu_d) = self.virtual_control(c, &V3::zeros(), &V3::zeros());
         [V3::zeros(), nu_d, V3::zeros(), V3::zeros()]

@@ -42,6 +42,8 @@ pub struct ControlOutput {
 }
 
 pub trait Controller {
+    /// Numbers of state this controller adds to the loop: a multiple of 3, at most 12.
+    const DIM: usize;
     fn initial_state(&self, ctx: &StageCtx) -> CtrlState;
     fn evaluate(&self, ctx: &StageCtx, x: &CtrlState, tau_d_hat: &V3) -> ControlOutput;
     /// Names of the state vectors, for divergence messages.

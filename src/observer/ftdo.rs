@@ -74,6 +74,7 @@ impl Ftdo {
 }
 
 impl Observer for Ftdo {
+    const DIM: usize = 6;
     fn initial_state(&self, nu0: &V3) -> ObsState {
         [self.m.component_mul(nu0), V3::zeros()]
     }

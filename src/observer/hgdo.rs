@@ -44,6 +44,7 @@ impl Hgdo {
 }
 
 impl Observer for Hgdo {
+    const DIM: usize = 3;
     fn initial_state(&self, nu0: &V3) -> ObsState {
         [-self.k_inv.component_mul(nu0), V3::zeros()]
     }

@@ -18,6 +18,8 @@ pub use hgdo::{Hgdo, HgdoGains};
 pub type ObsState = [V3; 2];
 
 pub trait Observer {
+    /// Numbers of state this observer adds to the loop: 0, 3 or 6.
+    const DIM: usize;
     /// Observer state at t = 0 given `υ(0)`.
     fn initial_state(&self, nu0: &V3) -> ObsState;
     /// The estimate `τ̂_d` (N, N, N·m).
@@ -62,6 +64,7 @@ impl ObserverConfig {
 pub struct NoObserver;
 
 impl Observer for NoObserver {
+    const DIM: usize = 0;
     fn initial_state(&self, _: &V3) -> ObsState {
         [V3::zeros(); 2]
     }

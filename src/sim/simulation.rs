@@ -52,22 +52,23 @@ pub trait LoopRun: Send {
     /// Fastest linear rates of the loop's blocks, for the step-size warning.
     fn rates(&self) -> Vec<BlockRate>;
     /// The closed-loop state now.
-    fn state(&self) -> StateVec;
+    fn state(&self) -> Vec<f64>;
 }
 
-struct Run<O, C> {
+struct Run<O, C, const N: usize> {
     id: String,
-    sys: ClosedLoop<O, C>,
+    sys: ClosedLoop<O, C, N>,
     reference: Reference,
     disturbance: DisturbanceSignal,
     method: Method,
     dt: f64,
     n_steps: u64,
     k: u64,
-    x: StateVec,
+    x: StateVec<N>,
     control_every: Option<u64>,
     held: Option<V3>,
-    exo_next: Option<Exo>,
+    /// `x'` at `(t_k, x_k)`, already recorded: the next step's first RK4 stage.
+    k1: StateVec<N>,
     bound: f64,
     status: Status,
     recorder: Option<Recorder>,
@@ -75,10 +76,10 @@ struct Run<O, C> {
     head: LoopHead,
 }
 
-impl<O: Observer + Send, C: Controller + Send> Run<O, C> {
+impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
     fn new(s: &Scenario, l: &LoopConfig, observer: O, controller: C, n_steps: u64, record: bool) -> Self {
         let plant = Plant { nominal: Nominal::new(&s.plant.nominal), mu: s.plant.model_error };
-        let sys = ClosedLoop { plant, observer, controller };
+        let sys = ClosedLoop::new(plant, observer, controller);
         let reference = s.reference.clone();
         let disturbance = DisturbanceSignal::new(&s.disturbance);
         let exo0 = Exo { reference: reference.sample(0.0), tau_do: disturbance.at(0.0) };
@@ -105,7 +106,7 @@ impl<O: Observer + Send, C: Controller + Send> Run<O, C> {
             x,
             control_every: s.integrator.control_every(),
             held: None,
-            exo_next: Some(exo0),
+            k1: StateVec::<N>::zeros(),
             bound: s.divergence_bound,
             status: Status::Running,
             recorder: None,
@@ -115,6 +116,9 @@ impl<O: Observer + Send, C: Controller + Send> Run<O, C> {
         };
         if record {
             run.recorder = Some(Recorder::new(run.names(), n_steps, s.recorder.every));
+        }
+        if run.observe(0, &exo0) && n_steps == 0 {
+            run.status = Status::Finished;
         }
         run
     }
@@ -134,22 +138,22 @@ impl<O: Observer + Send, C: Controller + Send> Run<O, C> {
         Exo { reference: self.reference.sample(t), tau_do: self.disturbance.at(t) }
     }
 
-    /// Evaluates at `(t_k, x_k)`, samples the controller if due, and records and measures
-    /// step `k`. Returns the first-stage derivative, or `None` if the outputs diverged.
-    fn observe(&mut self, k: u64, exo: &Exo) -> Option<StateVec> {
+    /// Evaluates at `(t_k, x_k)` into `self.k1`, samples the controller if due, and records
+    /// and measures step `k`. False (and the status says why) if the outputs diverged.
+    fn observe(&mut self, k: u64, exo: &Exo) -> bool {
         let t = k as f64 * self.dt;
         let held = match self.control_every {
             Some(m) if k % m != 0 => self.held,
             _ => None,
         };
-        let (k1, out) = self.sys.eval(exo, &self.x, held.as_ref());
+        let out = self.sys.eval_into(exo, &self.x, held.as_ref(), &mut self.k1);
         if self.control_every.is_some() && held.is_none() {
             self.held = Some(out.tau_law);
         }
         if let Some(i) = (0..3).find(|&i| !out.tau[i].is_finite() || !out.tau_d_hat[i].is_finite()) {
             let what = if out.tau[i].is_finite() { "estimate τ̂_d" } else { "control τ" };
             self.status = Status::Diverged { t, cause: format!("{what} is not finite in {}", crate::DOF[i]) };
-            return None;
+            return false;
         }
         let eta = closed_loop::eta(&self.x);
         let nu = closed_loop::nu(&self.x);
@@ -164,7 +168,7 @@ impl<O: Observer + Send, C: Controller + Send> Run<O, C> {
                     row[at..at + 3].copy_from_slice(v.as_slice());
                     at += 3;
                 };
-                for v in [&eta, &exo.reference.eta, &eta_e, &nu, &out.tau, &out.tau_d] {
+                for v in [&eta, &nu, &exo.reference.eta, &eta_e, &out.tau, &out.tau_d] {
                     put(v);
                 }
                 if self.sys.observer.has_estimate() {
@@ -176,12 +180,12 @@ impl<O: Observer + Send, C: Controller + Send> Run<O, C> {
                 rec.push(&row[..at]);
             }
         }
-        Some(k1)
+        true
     }
 
     /// Why `x` (at `exo`'s time) counts as diverged, if it does.
-    fn divergence(&self, x: &StateVec, exo: &Exo) -> Option<String> {
-        let name = |i| closed_loop::component_name(i, self.sys.observer.state_names(), self.sys.controller.state_names());
+    fn divergence(&self, x: &StateVec<N>, exo: &Exo) -> Option<String> {
+        let name = |i| self.sys.component_name(i);
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Some(format!("state {} is {}", name(i), x[i]));
         }
@@ -200,46 +204,40 @@ impl<O: Observer + Send, C: Controller + Send> Run<O, C> {
         None
     }
 
+    /// One step from `(t_k, x_k)`, whose first-stage derivative was computed (and its signals
+    /// recorded) when the run reached `t_k`. Ends by evaluating at `t_{k+1}`, so what is
+    /// recorded always reaches the current time, and that evaluation is the next step's first
+    /// stage.
     fn step_once(&mut self) {
         let k = self.k;
-        let exo0 = match self.exo_next.take() {
-            Some(e) => e,
-            None => self.exo_at(k as f64 * self.dt),
-        };
-        let Some(k1) = self.observe(k, &exo0) else { return };
         let held = self.held;
         let dt = self.dt;
         let t1 = (k + 1) as f64 * dt;
-        let (x1, exo1) = match self.method {
+        let end = self.exo_at(t1);
+        let x1 = match self.method {
             Method::Rk4 => {
                 let mid = self.exo_at((k as f64 + 0.5) * dt);
-                let end = self.exo_at(t1);
                 let sys = &self.sys;
-                let x1 = rk4(&self.x, &k1, dt, |stage, xs| {
+                rk4(&self.x, &self.k1, dt, |stage, xs| {
                     let e = if stage == Stage::Mid { &mid } else { &end };
                     sys.derivative(e, xs, held.as_ref())
-                });
-                (x1, end)
+                })
             }
-            Method::Euler => (euler(&self.x, &k1, dt), self.exo_at(t1)),
+            Method::Euler => euler(&self.x, &self.k1, dt),
         };
-        if let Some(cause) = self.divergence(&x1, &exo1) {
+        if let Some(cause) = self.divergence(&x1, &end) {
             self.status = Status::Diverged { t: t1, cause };
             return;
         }
         self.x = x1;
         self.k = k + 1;
-        if self.k == self.n_steps {
-            if self.observe(self.k, &exo1).is_some() {
-                self.status = Status::Finished;
-            }
-        } else {
-            self.exo_next = Some(exo1);
+        if self.observe(self.k, &end) && self.k == self.n_steps {
+            self.status = Status::Finished;
         }
     }
 }
 
-impl<O: Observer + Send, C: Controller + Send> LoopRun for Run<O, C> {
+impl<O: Observer + Send, C: Controller + Send, const N: usize> LoopRun for Run<O, C, N> {
     fn id(&self) -> &str {
         &self.id
     }
@@ -279,32 +277,32 @@ impl<O: Observer + Send, C: Controller + Send> LoopRun for Run<O, C> {
         r
     }
 
-    fn state(&self) -> StateVec {
-        self.x
+    fn state(&self) -> Vec<f64> {
+        self.x.as_slice().to_vec()
     }
 }
 
-/// Builds one loop's run: the six observer × controller pairings, each monomorphised so the
-/// derivative inlines into the integrator.
+/// Builds one loop's run: the six observer × controller pairings, each monomorphised (with a
+/// state of exactly the length it needs) so the derivative inlines into the integrator.
 pub(crate) fn build_loop(s: &Scenario, l: &LoopConfig, n_steps: u64, record: bool) -> Box<dyn LoopRun> {
     let nominal = Nominal::new(&s.plant.nominal);
-    fn with<C: Controller + Send + 'static>(
-        s: &Scenario,
-        l: &LoopConfig,
-        nominal: &Nominal,
-        c: C,
-        n: u64,
-        record: bool,
-    ) -> Box<dyn LoopRun> {
-        match &l.observer {
-            ObserverConfig::None {} => Box::new(Run::new(s, l, NoObserver, c, n, record)),
-            ObserverConfig::Ftdo(g) => Box::new(Run::new(s, l, Ftdo::new(g, nominal), c, n, record)),
-            ObserverConfig::Hgdo(g) => Box::new(Run::new(s, l, Hgdo::new(g, nominal), c, n, record)),
+    use ControllerConfig as C;
+    use ObserverConfig as O;
+    match (&l.observer, &l.controller) {
+        (O::None {}, C::Traditional(g)) => Box::new(Run::<_, _, 9>::new(s, l, NoObserver, Bsmc::new(g, &nominal), n_steps, record)),
+        (O::Hgdo(o), C::Traditional(g)) => {
+            Box::new(Run::<_, _, 12>::new(s, l, Hgdo::new(o, &nominal), Bsmc::new(g, &nominal), n_steps, record))
         }
-    }
-    match &l.controller {
-        ControllerConfig::Proposed(g) => with(s, l, &nominal, CfBsmc::new(g, &nominal), n_steps, record),
-        ControllerConfig::Traditional(g) => with(s, l, &nominal, Bsmc::new(g, &nominal), n_steps, record),
+        (O::Ftdo(o), C::Traditional(g)) => {
+            Box::new(Run::<_, _, 15>::new(s, l, Ftdo::new(o, &nominal), Bsmc::new(g, &nominal), n_steps, record))
+        }
+        (O::None {}, C::Proposed(g)) => Box::new(Run::<_, _, 18>::new(s, l, NoObserver, CfBsmc::new(g, &nominal), n_steps, record)),
+        (O::Hgdo(o), C::Proposed(g)) => {
+            Box::new(Run::<_, _, 21>::new(s, l, Hgdo::new(o, &nominal), CfBsmc::new(g, &nominal), n_steps, record))
+        }
+        (O::Ftdo(o), C::Proposed(g)) => {
+            Box::new(Run::<_, _, 24>::new(s, l, Ftdo::new(o, &nominal), CfBsmc::new(g, &nominal), n_steps, record))
+        }
     }
 }
 

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Build the wasm packages that wasm-pack.toml lists.
+
+Installs what is missing first: the wasm32 target (rustup), the pinned wasm-bindgen CLI and
+wasm-pack (cargo install), and npm's binaryen for wasm-opt (npm ci in www/). Nothing is
+downloaded from outside the package registries.
+
+    scripts/wasm.py            build every target
+    scripts/wasm.py nodejs     build one target
+    scripts/wasm.py --tools    only install the tools
+    scripts/wasm.py --sizes    print the size of each built .wasm (raw and gzip)
+"""
+import gzip
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CFG = tomllib.loads((ROOT / "wasm-pack.toml").read_text())
+CARGO = tomllib.loads((ROOT / "Cargo.toml").read_text())
+CARGO_BIN = Path(os.environ.get("CARGO_HOME", Path.home() / ".cargo")) / "bin"
+os.environ["PATH"] = f"{CARGO_BIN}{os.pathsep}{os.environ['PATH']}"
+
+
+def say(msg):
+    print(f"[wasm] {msg}", flush=True)
+
+
+def run(cmd, **kw):
+    say("$ " + " ".join(str(c) for c in cmd))
+    subprocess.run([str(c) for c in cmd], check=True, **kw)
+
+
+def version_of(exe):
+    path = shutil.which(exe)
+    if not path:
+        return None
+    out = subprocess.run([path, "--version"], capture_output=True, text=True).stdout
+    m = re.search(r"(\d+\.\d+\.\d+)", out)
+    return m.group(1) if m else None
+
+
+def ensure_tools():
+    want_bg = CFG["tools"]["wasm-bindgen-cli"]
+    crate_pin = CARGO["dependencies"]["wasm-bindgen"]["version"]
+    if crate_pin != f"={want_bg}":
+        sys.exit(f"wasm-pack.toml pins wasm-bindgen-cli {want_bg} but Cargo.toml pins the crate at {crate_pin!r}; make them equal")
+    installed = subprocess.run(["rustup", "target", "list", "--installed"], capture_output=True, text=True).stdout.split()
+    if "wasm32-unknown-unknown" not in installed:
+        run(["rustup", "target", "add", "wasm32-unknown-unknown"])
+    for exe, crate, want in [("wasm-bindgen", "wasm-bindgen-cli", want_bg), ("wasm-pack", "wasm-pack", CFG["tools"]["wasm-pack"])]:
+        have = version_of(exe)
+        if have != want:
+            say(f"{exe} is {have or 'missing'}, want {want}: installing with cargo (a few minutes, once)")
+            # --locked would fail: the registry mirror lacks some of the newest crates.
+            run(["cargo", "install", crate, "--version", want, "--force"])
+    if CFG.get("wasm-opt", {}).get("enabled", True) and not wasm_opt().exists():
+        run(["npm", "ci", "--no-audit", "--no-fund"], cwd=ROOT / "www")
+
+
+def wasm_opt():
+    return ROOT / "www" / "node_modules" / ".bin" / "wasm-opt"
+
+
+def build(target):
+    out = ROOT / target["out-dir"]
+    cmd = ["wasm-pack", "build", "--target", target["name"], "--out-dir", out, "--no-pack"]
+    cmd += ["--release" if CFG["build"].get("profile", "release") == "release" else "--dev"]
+    run(cmd + ["--"] + CFG["build"].get("cargo-args", []), cwd=ROOT)
+    wasm = next(out.glob("*_bg.wasm"))
+    opt = CFG.get("wasm-opt", {})
+    if opt.get("enabled", True):
+        tmp = wasm.with_suffix(".opt.wasm")
+        run([wasm_opt(), *opt.get("args", ["-O3"]), wasm, "-o", tmp])
+        tmp.replace(wasm)
+    print_size(wasm)
+
+
+def print_size(wasm):
+    raw = wasm.read_bytes()
+    gz = gzip.compress(raw, compresslevel=9)
+    print(f"{wasm.relative_to(ROOT)}: {len(raw)} bytes raw ({len(raw) / 1024:.0f} KiB), {len(gz)} bytes gzip -9 ({len(gz) / 1024:.0f} KiB)")
+
+
+def main(args):
+    targets = CFG["target"]
+    if "--sizes" in args:
+        for t in targets:
+            for w in (ROOT / t["out-dir"]).glob("*_bg.wasm"):
+                print_size(w)
+        return
+    ensure_tools()
+    if "--tools" in args:
+        return
+    names = [a for a in args if not a.startswith("-")]
+    unknown = set(names) - {t["name"] for t in targets}
+    if unknown:
+        sys.exit(f"unknown target(s) {sorted(unknown)}; wasm-pack.toml lists {[t['name'] for t in targets]}")
+    for t in targets:
+        if not names or t["name"] in names:
+            build(t)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
