@@ -265,6 +265,19 @@ pub fn check_claims(case: u8, #[wasm_bindgen(unchecked_param_type = "Compensatio
     to_js(&claims::check(case, reading))
 }
 
+/// Eq 26's sufficient stability conditions for the proposed controller's gains (the
+/// `controller` object of a loop with `type: "proposed"`), without running anything.
+#[wasm_bindgen(js_name = stabilityConditions, unchecked_return_type = "StabilityConditions")]
+pub fn stability_conditions(#[wasm_bindgen(unchecked_param_type = "CfBsmcGains")] gains: JsValue) -> Result<JsValue, JsError> {
+    let mut j = js_to_json(&gains, 0).map_err(err)?;
+    if let Some(o) = j.as_object_mut() {
+        o.remove("type");
+    }
+    let g: crate::control::CfBsmcGains =
+        serde_path_to_error::deserialize(&j).map_err(|e| JsError::new(&format!("{}: {}", e.path(), e.inner())))?;
+    to_js(&crate::control::StabilityConditions::of(&g))
+}
+
 /// The unit of a recorded channel, e.g. `"m"` for `e_x`.
 #[wasm_bindgen(js_name = channelUnit)]
 pub fn channel_unit(name: &str) -> String {

@@ -149,6 +149,10 @@ test('claims check from JS', () => {
   assert.equal(r.compensation, 'literal');
   assert.deepEqual(r.claims.map((c) => c.number), [1, 2, 3, 4, 5]);
   for (const c of r.claims) assert.equal(typeof c.pass, 'boolean');
+  const st = rov.stabilityConditions({ ...rov.preset('case1').loops[0].controller, k3: [3, 0.5, 3] });
+  assert.equal(st.k3_term, -0.5);
+  assert.equal(st.holds, false);
+  assert.throws(() => rov.stabilityConditions({ k1: 1 }), /k1: invalid type/);
   assert.equal(rov.channelUnit('e_psi'), 'rad');
   assert.equal(rov.channelUnit('taud_r'), 'N·m');
 });
