@@ -26,6 +26,7 @@ pub mod observer;
 pub mod reference;
 pub mod report;
 pub mod sim;
+pub mod sweep;
 pub mod validate;
 #[cfg(feature = "wasm")]
 pub mod wasm;

@@ -226,6 +226,78 @@ impl WasmSimulation {
     }
 }
 
+/// A parameter sweep (see the `sweep` module): validated on construction, run point by point so
+/// that a pool of workers can share the grid.
+#[wasm_bindgen(js_name = Sweep)]
+pub struct WasmSweep {
+    inner: crate::sweep::Sweep,
+}
+
+#[wasm_bindgen(js_class = Sweep)]
+impl WasmSweep {
+    /// Checks the spec and every grid point; throws an `Error` naming the field.
+    #[wasm_bindgen(constructor)]
+    pub fn new(#[wasm_bindgen(unchecked_param_type = "SweepSpec")] spec: JsValue) -> Result<WasmSweep, JsError> {
+        let spec = crate::sweep::spec_from_value(js_to_json(&spec, 0).map_err(err)?).map_err(err)?;
+        Ok(Self { inner: crate::sweep::Sweep::new(spec).map_err(err)? })
+    }
+
+    /// Number of grid points.
+    #[wasm_bindgen(getter)]
+    pub fn size(&self) -> usize {
+        self.inner.len()
+    }
+
+    /// The values of each axis.
+    #[wasm_bindgen(js_name = axisValues, unchecked_return_type = "number[][]")]
+    pub fn axis_values(&self) -> Result<JsValue, JsError> {
+        to_js(self.inner.axis_values())
+    }
+
+    /// Names of the metric columns of every row.
+    #[wasm_bindgen(js_name = metricColumns)]
+    pub fn metric_columns(&self) -> Vec<String> {
+        self.inner.metric_columns().to_vec()
+    }
+
+    fn check(&self, i: usize) -> Result<(), JsError> {
+        if i < self.inner.len() {
+            Ok(())
+        } else {
+            Err(JsError::new(&format!("point index {i} out of range: the grid has {} points", self.inner.len())))
+        }
+    }
+
+    /// Axis values at point `i`.
+    pub fn point(&self, i: usize) -> Result<Vec<f64>, JsError> {
+        self.check(i)?;
+        Ok(self.inner.point(i))
+    }
+
+    /// The full scenario at point `i` (to open it in the main view).
+    #[wasm_bindgen(unchecked_return_type = "Scenario")]
+    pub fn scenario(&self, i: usize) -> Result<JsValue, JsError> {
+        self.check(i)?;
+        to_js(&self.inner.scenario(i).map_err(err)?)
+    }
+
+    /// Runs point `i`: `{rows, csv}`, one row per loop, and the same rows as CSV lines (each
+    /// ending in a newline) exactly as `rov-sim sweep` writes them.
+    #[wasm_bindgen(js_name = runPoint, unchecked_return_type = "PointResult")]
+    pub fn run_point(&self, i: usize) -> Result<JsValue, JsError> {
+        self.check(i)?;
+        let rows = self.inner.run_point(i);
+        let csv = rows.iter().map(|r| self.inner.csv_line(r) + "\n").collect();
+        to_js(&crate::sweep::PointResult { rows, csv })
+    }
+
+    /// The CSV header line, as `rov-sim sweep` writes it.
+    #[wasm_bindgen(js_name = csvHeader)]
+    pub fn csv_header(&self) -> String {
+        self.inner.csv_header()
+    }
+}
+
 /// Names of the presets.
 #[wasm_bindgen]
 pub fn presets() -> Vec<String> {

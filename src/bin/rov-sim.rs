@@ -6,6 +6,7 @@ use rov_sim::claims;
 use rov_sim::config::{self, Scenario};
 use rov_sim::control::Compensation;
 use rov_sim::report;
+use rov_sim::sweep;
 use rov_sim::{SimOptions, Simulation, Status};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -51,11 +52,56 @@ enum Command {
         #[arg(long)]
         every: Option<u64>,
     },
+    /// Run a parameter sweep on all cores; write one CSV row per grid point and loop.
+    Sweep {
+        /// Sweep spec JSON: {"base": scenario or preset name, "axes": [{"path", "values"}], "loops"?, "metrics"?}.
+        #[arg(long)]
+        spec: PathBuf,
+        /// Output CSV.
+        #[arg(long)]
+        out: PathBuf,
+        /// Run only shard I of N (round-robin over grid points), e.g. 0/4; join with `merge`.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Join sweep shard CSVs into one, in grid order, checking that no point is missing.
+    Merge {
+        /// Output CSV.
+        #[arg(long)]
+        out: PathBuf,
+        /// The sweep spec, to check the number of points (recommended).
+        #[arg(long)]
+        spec: Option<PathBuf>,
+        /// Shard CSVs written by `sweep --shard`.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+    },
     /// Print a preset scenario as JSON, for editing.
     Preset {
         /// One of: case1, case2, figure_eight, line.
         name: String,
     },
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s.split_once('/').ok_or("expected I/N, e.g. 0/4")?;
+    let (i, n): (usize, usize) = (i.parse().map_err(|_| "I must be a whole number")?, n.parse().map_err(|_| "N must be a whole number")?);
+    if n == 0 || i >= n {
+        return Err(format!("need 0 ≤ I < N, got {i}/{n}"));
+    }
+    Ok((i, n))
+}
+
+fn read_sweep(path: &std::path::Path) -> Result<sweep::Sweep, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let spec = sweep::spec_from_json(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    sweep::Sweep::new(spec).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 fn bad_input(msg: impl std::fmt::Display) -> ExitCode {
@@ -120,6 +166,71 @@ fn main() -> ExitCode {
                     ExitCode::from(3)
                 }
                 _ => ExitCode::SUCCESS,
+            }
+        }
+        Command::Sweep { spec, out, shard, threads, quiet } => {
+            let sw = match read_sweep(&spec) {
+                Ok(s) => s,
+                Err(e) => return bad_input(e),
+            };
+            if let Some(n) = threads {
+                if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+                    return bad_input(format!("--threads: {e}"));
+                }
+            }
+            let (k, n) = shard.unwrap_or((0, 1));
+            let points: Vec<usize> = sw.shard(k, n).collect();
+            let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(points.len() as u64) };
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points, {per_sec}, eta {eta}")
+                    .expect("valid template"),
+            );
+            let t0 = std::time::Instant::now();
+            let rows = sweep::run_parallel(&sw, &points, || bar.inc(1));
+            bar.finish_and_clear();
+            let mut text = sw.csv_header();
+            text.push('\n');
+            for r in &rows {
+                text.push_str(&sw.csv_line(r));
+                text.push('\n');
+            }
+            if let Err(e) = std::fs::write(&out, text) {
+                eprintln!("rov-sim: writing {}: {e}", out.display());
+                return ExitCode::from(1);
+            }
+            let secs = t0.elapsed().as_secs_f64();
+            eprintln!(
+                "rov-sim: {} points × {} loops = {} runs in {secs:.2} s ({:.1} runs/s) → {}",
+                points.len(),
+                rows.len() / points.len().max(1),
+                rows.len(),
+                rows.len() as f64 / secs,
+                out.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Command::Merge { out, spec, shards } => {
+            let expected = match spec.as_deref().map(read_sweep) {
+                Some(Ok(s)) => Some(s.len()),
+                Some(Err(e)) => return bad_input(e),
+                None => None,
+            };
+            let mut texts = Vec::new();
+            for p in &shards {
+                match std::fs::read_to_string(p) {
+                    Ok(t) => texts.push(t),
+                    Err(e) => return bad_input(format!("cannot read {}: {e}", p.display())),
+                }
+            }
+            match sweep::merge(&texts, expected) {
+                Ok(text) => {
+                    if let Err(e) = std::fs::write(&out, text) {
+                        eprintln!("rov-sim: writing {}: {e}", out.display());
+                        return ExitCode::from(1);
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => bad_input(e),
             }
         }
         Command::Preset { name } => match Scenario::preset(&name) {

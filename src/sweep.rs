@@ -1,0 +1,598 @@
+//! Parameter sweeps: the paper's claim 5 (robustness) as a map over one or two parameters.
+//!
+//! A [`SweepSpec`] is a base scenario, one or two axes — each names a parameter by its config
+//! path (`plant.model_error`, `disturbance.scale`, `loops[0].controller.k2`, `loops[*].observer.k1[2]`)
+//! with a list, linspace or logspace of values — the loops to run and the metric groups to
+//! keep. Each grid point runs metrics-only and records its status. Points are independent and
+//! deterministic, so any split of the grid (threads, shards, machines) gives the same rows, bit
+//! for bit.
+//!
+//! A path ending at a list of numbers (a gain vector) sets every element: `loops[0].controller.k2
+//! = 4` means `k2 = 4 I`. `[*]` applies to every element of a list (every loop that has the field).
+
+use crate::config::{self, ConfigError, Scenario};
+use crate::metrics::LoopMetrics;
+use crate::{SimOptions, Simulation, Status};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::fmt::Write as _;
+
+/// Most grid points in one sweep.
+pub const MAX_POINTS: usize = 1_000_000;
+
+/// What to sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// The scenario every grid point starts from.
+    pub base: Scenario,
+    /// One or two axes; the first varies slowest.
+    pub axes: Vec<Axis>,
+    /// Ids of the base's loops to run (default: all).
+    #[serde(default)]
+    pub loops: Option<Vec<String>>,
+    /// Metric groups to keep (default: all of [`METRIC_GROUPS`]).
+    #[serde(default)]
+    pub metrics: Option<Vec<String>>,
+}
+
+/// One axis: a config path and its values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct Axis {
+    pub path: String,
+    pub values: AxisValues,
+}
+
+/// The values of an axis: `{"list": [...]}`, `{"linspace": {"start", "stop", "num"}}` (evenly
+/// spaced, both ends included) or `{"logspace": {...}}` (geometrically spaced between `start`
+/// and `stop`, both > 0).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum AxisValues {
+    List(Vec<f64>),
+    Linspace(Span),
+    Logspace(Span),
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields)]
+pub struct Span {
+    pub start: f64,
+    pub stop: f64,
+    /// Number of values, ≥ 1 (1 gives `start`).
+    pub num: u32,
+}
+
+impl AxisValues {
+    /// The values, or a message saying what is wrong.
+    pub fn values(&self) -> Result<Vec<f64>, String> {
+        let span = |s: &Span| {
+            if !s.start.is_finite() || !s.stop.is_finite() {
+                return Err(format!("start and stop must be finite numbers, got {} and {}", s.start, s.stop));
+            }
+            if s.num == 0 {
+                return Err("num must be ≥ 1".into());
+            }
+            Ok(())
+        };
+        let v = match self {
+            AxisValues::List(v) => {
+                if v.is_empty() {
+                    return Err("list must hold at least one value".into());
+                }
+                if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                    return Err(format!("list values must be finite numbers, got {x}"));
+                }
+                v.clone()
+            }
+            AxisValues::Linspace(s) => {
+                span(s)?;
+                let n = s.num as usize;
+                // start + (stop − start)·i/(n−1), with the last value exactly `stop`.
+                (0..n).map(|i| if i + 1 == n && n > 1 { s.stop } else { s.start + (s.stop - s.start) * (i as f64) / ((n.max(2) - 1) as f64) }).collect()
+            }
+            AxisValues::Logspace(s) => {
+                span(s)?;
+                if s.start <= 0.0 || s.stop <= 0.0 {
+                    return Err(format!("logspace needs start > 0 and stop > 0, got {} and {}", s.start, s.stop));
+                }
+                let n = s.num as usize;
+                let (a, b) = (libm::log(s.start), libm::log(s.stop));
+                (0..n)
+                    .map(|i| match i {
+                        0 => s.start,
+                        _ if i + 1 == n => s.stop,
+                        _ => libm::exp(a + (b - a) * (i as f64) / ((n - 1) as f64)),
+                    })
+                    .collect()
+            }
+        };
+        Ok(v)
+    }
+}
+
+/// Metric groups a sweep can keep, each with its columns' suffixes.
+pub const METRIC_GROUPS: [(&str, &[&str]); 13] = [
+    ("max_abs_error_ss", &["x", "y", "psi"]),
+    ("settle_time", &["x", "y", "psi"]),
+    ("iae", &["x", "y", "psi"]),
+    ("ise", &["x", "y", "psi"]),
+    ("itae", &["x", "y", "psi"]),
+    ("est_max_ss", &["u", "v", "r"]),
+    ("est_rms_ss", &["u", "v", "r"]),
+    ("est_settle_time", &["u", "v", "r"]),
+    ("control_energy", &[]),
+    ("tau_total_variation_ss", &["u", "v", "r"]),
+    ("tau_rms_ss", &["u", "v", "r"]),
+    ("tau_range_ss", &["u", "v", "r"]),
+    ("kappa1", &[]),
+];
+
+fn group_values(group: &str, m: &LoopMetrics) -> Vec<Option<f64>> {
+    let three = |v: Option<[f64; 3]>| v.map_or(vec![None; 3], |a| a.iter().map(|x| Some(*x)).collect());
+    let opt3 = |v: [Option<f64>; 3]| v.to_vec();
+    let est = m.estimation.as_ref();
+    match group {
+        "max_abs_error_ss" => three(m.max_abs_error_ss),
+        "settle_time" => opt3(m.settle_time),
+        "iae" => three(Some(m.iae)),
+        "ise" => three(Some(m.ise)),
+        "itae" => three(Some(m.itae)),
+        "est_max_ss" => three(est.and_then(|e| e.max_ss)),
+        "est_rms_ss" => three(est.and_then(|e| e.rms_ss)),
+        "est_settle_time" => est.map_or(vec![None; 3], |e| opt3(e.settle_time)),
+        "control_energy" => vec![Some(m.control_energy)],
+        "tau_total_variation_ss" => three(m.tau_total_variation_ss),
+        "tau_rms_ss" => three(m.tau_rms_ss),
+        "tau_range_ss" => three(m.tau_range_ss),
+        "kappa1" => vec![m.stability.as_ref().map(|s| s.kappa1)],
+        _ => unreachable!("groups are checked in Sweep::new"),
+    }
+}
+
+/// One result row: a loop at a grid point.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+pub struct SweepRow {
+    /// Grid point index (row-major: the first axis varies slowest).
+    pub index: usize,
+    /// The axis values at this point.
+    pub values: Vec<f64>,
+    pub loop_id: String,
+    pub status: Status,
+    /// Values of [`Sweep::metric_columns`], null where a metric does not exist (e.g. a
+    /// diverged run never reached the steady-state window).
+    pub metrics: Vec<Option<f64>>,
+}
+
+/// One grid point's rows and the same rows as CSV lines, for callers that collect both.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+pub struct PointResult {
+    pub rows: Vec<SweepRow>,
+    pub csv: String,
+}
+
+/// A validated sweep, ready to run point by point.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    spec: SweepSpec,
+    base: Value,
+    axes: Vec<Vec<f64>>,
+    groups: Vec<&'static str>,
+    columns: Vec<String>,
+}
+
+fn err(path: impl Into<String>, message: impl Into<String>) -> ConfigError {
+    ConfigError { path: path.into(), message: message.into() }
+}
+
+/// Sets `value` at `path` in `node`; returns how many numbers were set.
+fn set_path(node: &mut Value, path: &str, value: f64) -> Result<usize, String> {
+    let (head, rest) = match path.find('.') {
+        Some(i) => (&path[..i], Some(&path[i + 1..])),
+        None => (path, None),
+    };
+    let (name, index) = match head.find('[') {
+        Some(i) if head.ends_with(']') => (&head[..i], Some(&head[i + 1..head.len() - 1])),
+        Some(_) => return Err(format!("bad path segment {head:?}")),
+        None => (head, None),
+    };
+    let obj = node.as_object_mut().ok_or_else(|| format!("{name:?} is not inside an object"))?;
+    let keys: Vec<String> = obj.keys().cloned().collect();
+    let child = obj.get_mut(name).ok_or_else(|| format!("no field {name:?} here; fields: {}", keys.join(", ")))?;
+    let mut targets: Vec<&mut Value> = match index {
+        None => vec![child],
+        Some(idx) => {
+            let arr = child.as_array_mut().ok_or_else(|| format!("{name:?} is not a list"))?;
+            if idx == "*" {
+                arr.iter_mut().collect()
+            } else {
+                let i: usize = idx.parse().map_err(|_| format!("bad index {idx:?} in {head:?}"))?;
+                let n = arr.len();
+                vec![arr.get_mut(i).ok_or_else(|| format!("{name}[{i}] is out of range: it has {n} elements"))?]
+            }
+        }
+    };
+    let mut set = 0;
+    let mut last_err = None;
+    for t in targets.iter_mut() {
+        match rest {
+            Some(r) => match set_path(t, r, value) {
+                Ok(n) => set += n,
+                Err(e) => last_err = Some(e),
+            },
+            None => {
+                let num = serde_json::Number::from_f64(value).ok_or("value must be finite")?;
+                match t {
+                    Value::Number(_) => {
+                        **t = Value::Number(num);
+                        set += 1;
+                    }
+                    Value::Array(a) if !a.is_empty() && a.iter().all(Value::is_number) => {
+                        for x in a.iter_mut() {
+                            *x = Value::Number(num.clone());
+                        }
+                        set += a.len();
+                    }
+                    _ => return Err(format!("{head:?} is not a number or a list of numbers")),
+                }
+            }
+        }
+    }
+    if set == 0 {
+        return Err(last_err.unwrap_or_else(|| format!("{head:?} matched nothing")));
+    }
+    Ok(set)
+}
+
+impl Sweep {
+    /// Checks the spec and every grid point's scenario; errors name the field.
+    pub fn new(spec: SweepSpec) -> Result<Self, ConfigError> {
+        if spec.axes.is_empty() || spec.axes.len() > 2 {
+            return Err(err("axes", format!("must list one or two axes, got {}", spec.axes.len())));
+        }
+        let mut axes = Vec::new();
+        for (k, a) in spec.axes.iter().enumerate() {
+            axes.push(a.values.values().map_err(|m| err(format!("axes[{k}].values"), m))?);
+        }
+        let points: usize = axes.iter().map(Vec::len).product();
+        if points > MAX_POINTS {
+            return Err(err("axes", format!("the grid has {points} points; at most {MAX_POINTS} are allowed")));
+        }
+        let ids: Vec<&str> = spec.base.loops.iter().map(|l| l.id.as_str()).collect();
+        if let Some(sel) = &spec.loops {
+            if sel.is_empty() {
+                return Err(err("loops", "must name at least one loop (or be omitted for all)"));
+            }
+            for (i, id) in sel.iter().enumerate() {
+                if !ids.contains(&id.as_str()) {
+                    return Err(err(format!("loops[{i}]"), format!("no loop {id:?} in base; it has {}", ids.join(", "))));
+                }
+            }
+        }
+        let all: Vec<&'static str> = METRIC_GROUPS.iter().map(|g| g.0).collect();
+        let groups: Vec<&'static str> = match &spec.metrics {
+            None => all.clone(),
+            Some(sel) => {
+                let mut g = Vec::new();
+                for (i, name) in sel.iter().enumerate() {
+                    match all.iter().find(|a| **a == name.as_str()) {
+                        Some(a) => g.push(*a),
+                        None => return Err(err(format!("metrics[{i}]"), format!("unknown metric {name:?}; choose from {}", all.join(", ")))),
+                    }
+                }
+                g
+            }
+        };
+        let columns = METRIC_GROUPS
+            .iter()
+            .filter(|(g, _)| groups.contains(g))
+            .flat_map(|(g, sfx)| if sfx.is_empty() { vec![g.to_string()] } else { sfx.iter().map(|s| format!("{g}_{s}")).collect() })
+            .collect();
+        let base = serde_json::to_value(&spec.base).map_err(|e| err("base", e.to_string()))?;
+        let sweep = Self { spec, base, axes, groups, columns };
+        for i in 0..points {
+            sweep.scenario(i)?;
+        }
+        Ok(sweep)
+    }
+
+    pub fn spec(&self) -> &SweepSpec {
+        &self.spec
+    }
+
+    /// Number of grid points.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(Vec::len).product()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn axis_values(&self) -> &[Vec<f64>] {
+        &self.axes
+    }
+
+    /// The metric columns of every row, e.g. `max_abs_error_ss_x`.
+    pub fn metric_columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Axis values at point `i`.
+    pub fn point(&self, i: usize) -> Vec<f64> {
+        let mut rest = i;
+        let mut v = vec![0.0; self.axes.len()];
+        for k in (0..self.axes.len()).rev() {
+            let n = self.axes[k].len();
+            v[k] = self.axes[k][rest % n];
+            rest /= n;
+        }
+        v
+    }
+
+    /// The scenario at point `i` (only the selected loops), validated.
+    pub fn scenario(&self, i: usize) -> Result<Scenario, ConfigError> {
+        let values = self.point(i);
+        let mut j = self.base.clone();
+        for (k, (a, x)) in self.spec.axes.iter().zip(&values).enumerate() {
+            set_path(&mut j, &a.path, *x).map_err(|m| err(format!("axes[{k}].path"), format!("{:?}: {m}", a.path)))?;
+        }
+        let mut s = config::from_value(&j)
+            .map_err(|e| err(e.path, format!("{} (sweep point {i}: {})", e.message, self.describe(&values))))?;
+        if let Some(sel) = &self.spec.loops {
+            s.loops.retain(|l| sel.contains(&l.id));
+        }
+        let report = crate::validate::validate(&s);
+        if let Some(e) = report.errors.into_iter().next() {
+            return Err(err(e.path, format!("{} (sweep point {i}: {})", e.message, self.describe(&values))));
+        }
+        Ok(s)
+    }
+
+    fn describe(&self, values: &[f64]) -> String {
+        self.spec.axes.iter().zip(values).map(|(a, v)| format!("{} = {v}", a.path)).collect::<Vec<_>>().join(", ")
+    }
+
+    /// Runs point `i`: one row per selected loop, in the base's loop order.
+    pub fn run_point(&self, i: usize) -> Vec<SweepRow> {
+        let s = self.scenario(i).expect("every point was validated in Sweep::new");
+        let mut sim = Simulation::with_options(s, SimOptions { record: false }).expect("validated");
+        sim.run();
+        let values = self.point(i);
+        sim.metrics()
+            .into_iter()
+            .map(|m| SweepRow {
+                index: i,
+                values: values.clone(),
+                loop_id: m.id.clone(),
+                status: m.status.clone(),
+                metrics: self.row_metrics(&m),
+            })
+            .collect()
+    }
+
+    /// A loop's metrics as the values of [`Sweep::metric_columns`].
+    pub fn row_metrics(&self, m: &LoopMetrics) -> Vec<Option<f64>> {
+        self.groups.iter().flat_map(|g| group_values(g, m)).collect()
+    }
+
+    /// The CSV header: `index`, the axis paths, `loop`, `status`, `diverged_at`, the metrics.
+    pub fn csv_header(&self) -> String {
+        let mut cols = vec!["index".to_string()];
+        cols.extend(self.spec.axes.iter().map(|a| a.path.clone()));
+        cols.extend(["loop".into(), "status".into(), "diverged_at".into()]);
+        cols.extend(self.columns.iter().cloned());
+        cols.join(",")
+    }
+
+    /// One CSV line (no newline): numbers in shortest round-trip form, empty where null.
+    pub fn csv_line(&self, r: &SweepRow) -> String {
+        let mut buf = ryu::Buffer::new();
+        let mut line = String::new();
+        let _ = write!(line, "{}", r.index);
+        for v in &r.values {
+            line.push(',');
+            line.push_str(buf.format(*v));
+        }
+        let (status, at) = match &r.status {
+            Status::Running => ("running", None),
+            Status::Finished => ("finished", None),
+            Status::Diverged { t, .. } => ("diverged", Some(*t)),
+        };
+        let _ = write!(line, ",{},{status},", r.loop_id);
+        if let Some(t) = at {
+            line.push_str(buf.format(t));
+        }
+        for m in &r.metrics {
+            line.push(',');
+            if let Some(x) = m {
+                line.push_str(buf.format(*x));
+            }
+        }
+        line
+    }
+
+    /// The points of shard `k` of `n` (round-robin, so slow and fast regions of the grid
+    /// spread evenly over the shards).
+    pub fn shard(&self, k: usize, n: usize) -> impl Iterator<Item = usize> {
+        (k..self.len()).step_by(n.max(1))
+    }
+}
+
+/// Parses a sweep spec from JSON text. `base` may be a preset name (`"case1"`) instead of a
+/// scenario. Errors name the field path, as for a scenario.
+pub fn spec_from_json(text: &str) -> Result<SweepSpec, ConfigError> {
+    let v: Value = serde_json::from_str(text).map_err(|e| err("", e.to_string()))?;
+    spec_from_value(v)
+}
+
+pub fn spec_from_value(mut v: Value) -> Result<SweepSpec, ConfigError> {
+    if let Some(name) = v.get("base").and_then(Value::as_str).map(str::to_string) {
+        let s = Scenario::preset(&name)
+            .ok_or_else(|| err("base", format!("unknown preset {name:?}; choose one of {}", Scenario::PRESETS.join(", "))))?;
+        v["base"] = serde_json::to_value(s).expect("presets serialise");
+    }
+    serde_path_to_error::deserialize(&v).map_err(|e| {
+        let path = e.path().to_string();
+        config::refine(&v, &path).unwrap_or_else(|| err(config::clean_path(&path), e.inner().to_string()))
+    })
+}
+
+/// Runs `points` on every core (rayon), calling `progress` once per finished point; the rows
+/// come back in the order of `points`.
+#[cfg(feature = "parallel")]
+pub fn run_parallel(sweep: &Sweep, points: &[usize], progress: impl Fn() + Sync) -> Vec<SweepRow> {
+    use rayon::prelude::*;
+    points
+        .par_iter()
+        .map(|&i| {
+            let rows = sweep.run_point(i);
+            progress();
+            rows
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
+/// Joins shard CSVs (each with the same header) into one, ordered by grid index; checks that
+/// no point is missing or repeated. `expected_points`, when known (from the spec), is checked
+/// too; otherwise the indices must run from 0 without a gap.
+pub fn merge(shards: &[String], expected_points: Option<usize>) -> Result<String, String> {
+    let mut header: Option<&str> = None;
+    let mut rows: Vec<(usize, usize, &str)> = Vec::new();
+    for (s, text) in shards.iter().enumerate() {
+        let mut lines = text.lines();
+        let h = lines.next().ok_or_else(|| format!("shard {s} is empty"))?;
+        match header {
+            None => header = Some(h),
+            Some(h0) if h0 != h => return Err(format!("shard {s} has a different header from shard 0")),
+            _ => {}
+        }
+        for (n, line) in lines.enumerate() {
+            if line.is_empty() {
+                continue;
+            }
+            let idx = line.split(',').next().and_then(|x| x.parse::<usize>().ok()).ok_or_else(|| format!("shard {s} line {}: no grid index", n + 2))?;
+            rows.push((idx, rows.len(), line));
+        }
+    }
+    let header = header.ok_or("no shards given")?;
+    // Stable by index, keeping each point's loop order.
+    rows.sort_by_key(|r| (r.0, r.1));
+    let mut per_point: Vec<usize> = Vec::new();
+    for r in &rows {
+        if r.0 >= per_point.len() {
+            per_point.resize(r.0 + 1, 0);
+        }
+        per_point[r.0] += 1;
+    }
+    let n_points = expected_points.unwrap_or(per_point.len());
+    if per_point.len() > n_points {
+        return Err(format!("grid index {} is beyond the {n_points} points of the sweep", per_point.len() - 1));
+    }
+    per_point.resize(n_points, 0);
+    if let Some(i) = per_point.iter().position(|c| *c == 0) {
+        return Err(format!("point {i} is missing: is a shard missing?"));
+    }
+    let want = per_point[0];
+    if let Some(i) = per_point.iter().position(|c| *c != want) {
+        return Err(format!("point {i} has {} rows, point 0 has {want}: a shard was given twice or is incomplete", per_point[i]));
+    }
+    let mut out = String::with_capacity(rows.iter().map(|r| r.2.len() + 1).sum::<usize>() + header.len() + 1);
+    out.push_str(header);
+    out.push('\n');
+    for r in rows {
+        out.push_str(r.2);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(axes: Vec<Axis>) -> SweepSpec {
+        let mut base = Scenario::paper_case(1);
+        base.integrator.t_end = 1.0;
+        SweepSpec { base, axes, loops: None, metrics: None }
+    }
+
+    fn axis(path: &str, v: Vec<f64>) -> Axis {
+        Axis { path: path.into(), values: AxisValues::List(v) }
+    }
+
+    #[test]
+    fn spacing() {
+        let lin = AxisValues::Linspace(Span { start: 0.0, stop: 1.0, num: 21 }).values().unwrap();
+        assert_eq!(lin.len(), 21);
+        assert_eq!((lin[0], lin[10], lin[20]), (0.0, 0.5, 1.0));
+        let log = AxisValues::Logspace(Span { start: 1e-3, stop: 1e-1, num: 3 }).values().unwrap();
+        assert_eq!(log[0], 1e-3);
+        assert!((log[1] - 1e-2).abs() < 1e-17);
+        assert_eq!(log[2], 1e-1);
+        assert_eq!(AxisValues::Linspace(Span { start: 2.0, stop: 3.0, num: 1 }).values().unwrap(), vec![2.0]);
+        assert!(AxisValues::Logspace(Span { start: 0.0, stop: 1.0, num: 3 }).values().unwrap_err().contains("start > 0"));
+    }
+
+    #[test]
+    fn paths_set_numbers_and_gain_vectors() {
+        let sw = Sweep::new(spec(vec![axis("loops[*].controller.k2", vec![4.0]), axis("plant.model_error", vec![0.2, 0.3])])).unwrap();
+        assert_eq!(sw.len(), 2);
+        assert_eq!(sw.point(1), vec![4.0, 0.3]);
+        let s = sw.scenario(1).unwrap();
+        assert_eq!(s.plant.model_error, 0.3);
+        for l in &s.loops {
+            let k2 = match &l.controller {
+                crate::control::ControllerConfig::Proposed(g) => g.k2,
+                crate::control::ControllerConfig::Traditional(g) => g.k2,
+            };
+            assert_eq!(k2, [4.0; 3], "{}", l.id);
+        }
+        let sw = Sweep::new(spec(vec![axis("loops[0].observer.k1[2]", vec![7.0])])).unwrap();
+        match &sw.scenario(0).unwrap().loops[0].observer {
+            crate::observer::ObserverConfig::Ftdo(g) => assert_eq!(g.k1, [20.0, 20.0, 7.0]),
+            o => panic!("{o:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_paths_and_values_are_named() {
+        let e = Sweep::new(spec(vec![axis("plant.mass", vec![1.0])])).unwrap_err();
+        assert_eq!(e.path, "axes[0].path");
+        assert_eq!(e.message, "\"plant.mass\": no field \"mass\" here; fields: model_error, nominal");
+        let e = Sweep::new(spec(vec![axis("loops[7].controller.k2", vec![1.0])])).unwrap_err();
+        assert_eq!(e.message, "\"loops[7].controller.k2\": loops[7] is out of range: it has 3 elements");
+        let e = Sweep::new(spec(vec![axis("plant", vec![1.0])])).unwrap_err();
+        assert!(e.message.contains("is not a number or a list of numbers"), "{e}");
+        let e = Sweep::new(spec(vec![axis("loops[0].observer.beta1", vec![0.7, 1.2])])).unwrap_err();
+        assert_eq!(e.to_string(), "loops[0].observer.beta1: must be in (0.5, 1), got 1.2 (sweep point 1: loops[0].observer.beta1 = 1.2)");
+        let mut sp = spec(vec![axis("plant.model_error", vec![0.1])]);
+        sp.loops = Some(vec!["nope".into()]);
+        assert_eq!(Sweep::new(sp).unwrap_err().to_string(), "loops[0]: no loop \"nope\" in base; it has proposed_ftdo, proposed_hgdo, traditional_bsmc");
+        let mut sp = spec(vec![axis("plant.model_error", vec![0.1])]);
+        sp.metrics = Some(vec!["speed".into()]);
+        assert!(Sweep::new(sp).unwrap_err().to_string().starts_with("metrics[0]: unknown metric \"speed\""));
+        assert_eq!(Sweep::new(spec(vec![])).unwrap_err().to_string(), "axes: must list one or two axes, got 0");
+    }
+
+    #[test]
+    fn merge_checks_completeness() {
+        let h = "index,a,loop".to_string();
+        let a = format!("{h}\n0,1,x\n2,3,x\n");
+        let b = format!("{h}\n1,2,x\n");
+        assert_eq!(merge(&[a.clone(), b.clone()], Some(3)).unwrap(), format!("{h}\n0,1,x\n1,2,x\n2,3,x\n"));
+        assert!(merge(&[a.clone()], Some(3)).unwrap_err().contains("point 1 is missing"));
+        assert!(merge(&[a.clone(), b.clone(), b.clone()], None).unwrap_err().contains("point 1 has 2 rows"));
+        assert!(merge(&[a, "index,b,loop\n1,2,x\n".into()], None).unwrap_err().contains("different header"));
+    }
+}

@@ -1,0 +1,123 @@
+//! Sweeps: grid points equal single runs bit for bit, any split of the grid gives the same
+//! output, and bad axes get the same clear errors as configs.
+
+use rov_sim::config::Scenario;
+use rov_sim::sweep::{self, Axis, AxisValues, Sweep, SweepSpec};
+use rov_sim::{SimOptions, Simulation};
+use std::process::Command;
+
+fn bits(v: &[Option<f64>]) -> Vec<Option<u64>> {
+    v.iter().map(|x| x.map(f64::to_bits)).collect()
+}
+
+#[test]
+fn grid_points_at_the_paper_cases_equal_single_runs() {
+    let spec = SweepSpec {
+        base: Scenario::paper_case(1),
+        axes: vec![
+            Axis { path: "plant.model_error".into(), values: AxisValues::List(vec![0.1, 0.4]) },
+            Axis { path: "disturbance.scale".into(), values: AxisValues::List(vec![1.0, 2.0]) },
+        ],
+        loops: None,
+        metrics: None,
+    };
+    let sw = Sweep::new(spec).unwrap();
+    assert_eq!(sw.len(), 4);
+    for (point, case) in [(0, 1), (3, 2)] {
+        assert_eq!(sw.point(point), if case == 1 { vec![0.1, 1.0] } else { vec![0.4, 2.0] });
+        let rows = sw.run_point(point);
+        let mut single = Simulation::with_options(Scenario::paper_case(case), SimOptions { record: false }).unwrap();
+        single.run();
+        let m = single.metrics();
+        assert_eq!(rows.len(), 3);
+        for (row, lm) in rows.iter().zip(&m) {
+            assert_eq!(row.loop_id, lm.id);
+            assert_eq!(row.status, lm.status);
+            assert_eq!(bits(&row.metrics), bits(&sw.row_metrics(lm)), "case {case} {}", lm.id);
+            assert!(row.metrics.iter().filter(|x| x.is_some()).count() > 20);
+        }
+    }
+}
+
+#[test]
+fn parallel_equals_sequential() {
+    let mut base = Scenario::paper_case(1);
+    base.integrator.t_end = 2.0;
+    let spec = SweepSpec {
+        base,
+        axes: vec![Axis { path: "loops[*].controller.k2".into(), values: AxisValues::List(vec![1.0, 2.0, 3.0, 4.0, 5.0]) }],
+        loops: Some(vec!["traditional_bsmc".into(), "proposed_ftdo".into()]),
+        metrics: Some(vec!["iae".into(), "kappa1".into()]),
+    };
+    let sw = Sweep::new(spec).unwrap();
+    assert_eq!(sw.metric_columns(), ["iae_x", "iae_y", "iae_psi", "kappa1"]);
+    let points: Vec<usize> = (0..sw.len()).collect();
+    let par = sweep::run_parallel(&sw, &points, || {});
+    let seq: Vec<_> = points.iter().flat_map(|&i| sw.run_point(i)).collect();
+    assert_eq!(par, seq);
+    // Loops come in the base's order, only those asked for; κ1 exists only for the proposed.
+    assert_eq!(par[0].loop_id, "proposed_ftdo");
+    assert_eq!(par[1].loop_id, "traditional_bsmc");
+    assert_eq!(par[0].metrics[3], Some(0.0), "k2 = 1 gives λmin(k2) − 1 = 0");
+    assert_eq!(par[1].metrics[3], None);
+}
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rov-sim"))
+}
+
+#[test]
+fn sharded_and_merged_equals_unsharded() {
+    let dir = std::env::temp_dir().join(format!("rov-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut base = Scenario::paper_case(2);
+    base.integrator.dt = 0.002;
+    base.integrator.t_end = 3.0;
+    let spec = serde_json::json!({
+        "base": base,
+        "axes": [{"path": "plant.model_error", "values": {"linspace": {"start": 0, "stop": 1, "num": 4}}},
+                 {"path": "disturbance.scale", "values": {"logspace": {"start": 0.5, "stop": 4, "num": 3}}}],
+        "metrics": ["max_abs_error_ss", "est_max_ss", "settle_time"]
+    });
+    std::fs::write(dir.join("spec.json"), spec.to_string()).unwrap();
+    let run = |args: &[&str]| {
+        let out = bin().args(args).output().unwrap();
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    };
+    let p = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    run(&["sweep", "--spec", &p("spec.json"), "--out", &p("all.csv")]);
+    for k in 0..3 {
+        run(&["sweep", "--spec", &p("spec.json"), "--out", &p(&format!("s{k}.csv")), "--shard", &format!("{k}/3"), "--threads", "1"]);
+    }
+    // Shards in any order.
+    run(&["merge", "--spec", &p("spec.json"), "--out", &p("merged.csv"), &p("s2.csv"), &p("s0.csv"), &p("s1.csv")]);
+    let all = std::fs::read_to_string(dir.join("all.csv")).unwrap();
+    assert_eq!(all.lines().count(), 1 + 12 * 3);
+    assert_eq!(std::fs::read_to_string(dir.join("merged.csv")).unwrap(), all);
+    // A missing shard is caught.
+    let out = bin().args(["merge", "--spec", &p("spec.json"), "--out", &p("bad.csv"), &p("s0.csv"), &p("s1.csv")]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is missing"));
+}
+
+#[test]
+fn bad_axes_get_config_style_errors() {
+    let dir = std::env::temp_dir().join(format!("rov-sweep-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (spec, expected) in [
+        (r#"{"base": "case1", "axes": [{"path": "plant.mass", "values": {"list": [1]}}]}"#, "axes[0].path: \"plant.mass\": no field \"mass\" here"),
+        (r#"{"base": "case1", "axes": [{"path": "loops[0].observer.beta2", "values": {"list": [1.5, 2.5]}}]}"#,
+         "loops[0].observer.beta2: must be in (1, 2), got 2.5 (sweep point 1: loops[0].observer.beta2 = 2.5)"),
+        (r#"{"base": "case1", "axes": [{"path": "plant.model_error", "values": {"linspace": {"start": 0, "stop": 1}}}]}"#, "axes[0].values"),
+        (r#"{"base": "case9", "axes": []}"#, "base: unknown preset \"case9\""),
+        (r#"{"base": "case1", "axes": [], "colour": 1}"#, "unknown field `colour`"),
+        (r#"{"base": {"name": 3}, "axes": []}"#, "base.name: invalid type"),
+    ] {
+        let f = dir.join("s.json");
+        std::fs::write(&f, spec).unwrap();
+        let out = bin().args(["sweep", "--spec"]).arg(&f).args(["--out"]).arg(dir.join("o.csv")).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{spec}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(expected), "{spec}\n  gave: {err}\n  want: {expected}");
+    }
+}
