@@ -199,8 +199,16 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
         let mut figures = Vec::new();
         let mut pass = true;
         for i in 0..3 {
-            figures.push(fig(format!("proposed+FTDO {} ITAE", DOF[i]), Some(ftdo.itae[i]), &format!("{}·s²", TRACK_UNIT[i])));
-            figures.push(fig(format!("traditional {} ITAE", DOF[i]), Some(trad.itae[i]), &format!("{}·s²", TRACK_UNIT[i])));
+            figures.push(fig(
+                format!("proposed+FTDO {} ITAE", DOF[i]),
+                Some(ftdo.itae[i]),
+                &format!("{}·s²", TRACK_UNIT[i]),
+            ));
+            figures.push(fig(
+                format!("traditional {} ITAE", DOF[i]),
+                Some(trad.itae[i]),
+                &format!("{}·s²", TRACK_UNIT[i]),
+            ));
             pass &= ftdo.itae[i] < trad.itae[i];
         }
         c1.push(Check {
@@ -212,7 +220,8 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
     }
     claims.push(Claim {
         number: 1,
-        statement: "Case 1: the proposed controller reaches the reference trajectory faster than the comparison.".into(),
+        statement: "Case 1: the proposed controller reaches the reference trajectory faster than the comparison."
+            .into(),
         pass: all_pass(&c1),
         checks: c1,
     });
@@ -227,7 +236,11 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
         for i in 0..3 {
             let v = te.map(|e| e[i]);
             figures.push(fig(format!("traditional max |e_{}|", ["x", "y", "ψ"][i]), v, TRACK_UNIT[i]));
-            figures.push(fig(format!("paper {}", ["x", "y", "ψ"][i]), Some(PAPER_TRADITIONAL_MAX_ERR[i]), TRACK_UNIT[i]));
+            figures.push(fig(
+                format!("paper {}", ["x", "y", "ψ"][i]),
+                Some(PAPER_TRADITIONAL_MAX_ERR[i]),
+                TRACK_UNIT[i],
+            ));
             if let Some(v) = v {
                 let r = v / PAPER_TRADITIONAL_MAX_ERR[i];
                 pass &= (1.0 / ABOUT..=ABOUT).contains(&r);
@@ -235,7 +248,9 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
         }
         c2.push(Check {
             description: format!("traditional BSMC's largest steady-state errors, {on}"),
-            criterion: format!("within ×{ABOUT} of the paper's 3e-3 m, 3e-3 m, 2e-2 rad (the paper quotes them for case 1 only)"),
+            criterion: format!(
+                "within ×{ABOUT} of the paper's 3e-3 m, 3e-3 m, 2e-2 rad (the paper quotes them for case 1 only)"
+            ),
             figures,
             pass: if case == 1 { Some(pass) } else { None },
         });
@@ -275,7 +290,9 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             pass &= fe.settle_time[i].is_some_and(|t| t <= QUICK) && he.settle_time[i].is_some_and(|t| t <= QUICK);
         }
         c3.push(Check {
-            description: format!("both observers estimate quickly: |τ_d − τ̂_d| enters and stays within {band} (N, N, N·m), {on}"),
+            description: format!(
+                "both observers estimate quickly: |τ_d − τ̂_d| enters and stays within {band} (N, N, N·m), {on}"
+            ),
             criterion: format!("both within {QUICK} s in every DOF"),
             figures,
             pass: Some(pass),
@@ -343,7 +360,9 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             pass &= ratio.is_some_and(|r| if i < 2 { r >= FAR } else { r < FAR });
         }
         c3.push(Check {
-            description: format!("the FTDO's error is far below the HGDO's except in yaw, where the two are close, {on}"),
+            description: format!(
+                "the FTDO's error is far below the HGDO's except in yaw, where the two are close, {on}"
+            ),
             criterion: format!("HGDO/FTDO ≥ {FAR} in surge and sway, < {FAR} in yaw"),
             figures,
             pass: Some(pass),
@@ -360,7 +379,9 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
     let mut c4 = Vec::new();
     {
         let diff = relative_rms_difference(sim, FTDO_LOOP, TRADITIONAL_LOOP, ftdo.window[0]);
-        let figures: Vec<Figure> = (0..3).map(|i| fig(format!("RMS(τ_proposed − τ_traditional)/RMS(τ_traditional) {}", DOF[i]), diff[i], "")).collect();
+        let figures: Vec<Figure> = (0..3)
+            .map(|i| fig(format!("RMS(τ_proposed − τ_traditional)/RMS(τ_traditional) {}", DOF[i]), diff[i], ""))
+            .collect();
         c4.push(Check {
             description: format!("the two controllers' inputs are similar in the steady-state window, {on}"),
             criterion: format!("relative RMS difference ≤ {SIMILAR} in every DOF"),
@@ -397,14 +418,21 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
         };
         let track = |id: &str| ratio3(get(&m1, id).max_abs_error_ss, get(&m2, id).max_abs_error_ss);
         let est = |id: &str| {
-            ratio3(get(&m1, id).estimation.as_ref().and_then(|e| e.max_ss), get(&m2, id).estimation.as_ref().and_then(|e| e.max_ss))
+            ratio3(
+                get(&m1, id).estimation.as_ref().and_then(|e| e.max_ss),
+                get(&m2, id).estimation.as_ref().and_then(|e| e.max_ss),
+            )
         };
         let mut push = |what: &str, r: [Option<f64>; 3], grow: bool| {
             let figures = (0..3).map(|i| fig(format!("case 2 / case 1 {}", DOF[i]), r[i], "×")).collect();
             let pass = r.iter().all(|x| x.is_some_and(|x| if grow { x >= GROWTH } else { x < GROWTH }));
             c5.push(Check {
                 description: what.into(),
-                criterion: if grow { format!("grows: ratio ≥ {GROWTH} in every DOF") } else { format!("barely changes: ratio < {GROWTH} in every DOF") },
+                criterion: if grow {
+                    format!("grows: ratio ≥ {GROWTH} in every DOF")
+                } else {
+                    format!("barely changes: ratio < {GROWTH} in every DOF")
+                },
                 figures,
                 pass: Some(pass),
             });

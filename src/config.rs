@@ -207,7 +207,10 @@ pub(crate) fn refine(root: &serde_json::Value, path: &str) -> Option<ConfigError
     fn inner<T: DeserializeOwned>(v: Value, at: &str) -> Option<ConfigError> {
         serde_path_to_error::deserialize::<_, T>(v).err().map(|e| {
             let sub = clean_path(&e.path().to_string());
-            ConfigError { path: if sub.is_empty() { at.to_string() } else { format!("{at}.{sub}") }, message: e.inner().to_string() }
+            ConfigError {
+                path: if sub.is_empty() { at.to_string() } else { format!("{at}.{sub}") },
+                message: e.inner().to_string(),
+            }
         })
     }
     let mut node = root;
@@ -277,7 +280,12 @@ impl Scenario {
             "figure_eight" => {
                 let mut s = Self::paper_case(1);
                 s.name = "Figure-eight 4 m × 2 m at 0.1 rad/s, case 1 plant and gains".into();
-                s.reference = Reference::FigureEight(FigureEight { center: [0.0, 0.0], amplitude: [2.0, 1.0], rate: 0.1, heading_offset: 0.0 });
+                s.reference = Reference::FigureEight(FigureEight {
+                    center: [0.0, 0.0],
+                    amplitude: [2.0, 1.0],
+                    rate: 0.1,
+                    heading_offset: 0.0,
+                });
                 s.initial.eta = [0.2, -0.2, 0.0];
                 s.integrator.t_end = 126.0;
                 Some(s)

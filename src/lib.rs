@@ -16,6 +16,9 @@
 //! integrators, recorder, step/run API), [`metrics`], [`config`] and [`validate`] (scenarios and
 //! presets), [`claims`] (the paper's five claims, checked).
 
+// Per-DOF loops index several parallel arrays (gains, units, names) by the same i.
+#![allow(clippy::needless_range_loop)]
+
 pub mod claims;
 pub mod config;
 pub mod control;

@@ -92,6 +92,7 @@ impl Settle {
     fn push(&mut self, t: f64, e: &V3, band: f64) {
         for i in 0..3 {
             // `!(≤)` so that a NaN counts as outside.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
             if !(e[i].abs() <= band) {
                 self.since[i] = None;
             } else if self.since[i].is_none() {
@@ -251,7 +252,13 @@ mod tests {
     use super::*;
 
     fn head() -> LoopHead {
-        LoopHead { id: "t".into(), observer: "none".into(), controller: "c".into(), compensation: None, stability: None }
+        LoopHead {
+            id: "t".into(),
+            observer: "none".into(),
+            controller: "c".into(),
+            compensation: None,
+            stability: None,
+        }
     }
 
     #[test]

@@ -33,11 +33,7 @@ pub struct VehicleParams {
 
 impl Default for VehicleParams {
     fn default() -> Self {
-        Self {
-            m: [21.276, 32.790, 0.871],
-            d_non: [12.331, 21.417, 0.612],
-            d_lin: [1.012, 1.541, 0.137],
-        }
+        Self { m: [21.276, 32.790, 0.871], d_non: [12.331, 21.417, 0.612], d_lin: [1.012, 1.541, 0.137] }
     }
 }
 

@@ -79,12 +79,17 @@ pub struct RefSample {
 impl Reference {
     /// The paper's eq 28.
     pub fn paper() -> Self {
-        Reference::Circle(Circle { center: [0.0, 0.0], radius: 2.0, rate: 0.25, heading_offset: std::f64::consts::FRAC_PI_4 })
+        Reference::Circle(Circle {
+            center: [0.0, 0.0],
+            radius: 2.0,
+            rate: 0.25,
+            heading_offset: std::f64::consts::FRAC_PI_4,
+        })
     }
 
     pub fn sample(&self, t: f64) -> RefSample {
-        match self {
-            &Reference::Circle(Circle { center, radius, rate, heading_offset }) => {
+        match *self {
+            Reference::Circle(Circle { center, radius, rate, heading_offset }) => {
                 let theta = rate * t;
                 let (s, c) = libm::sincos(theta);
                 let w2 = rate * rate;
@@ -94,7 +99,7 @@ impl Reference {
                     eta_ddot: V3::new(-radius * w2 * c, -radius * w2 * s, 0.0),
                 }
             }
-            &Reference::Line(Line { start, velocity, heading_offset }) => {
+            Reference::Line(Line { start, velocity, heading_offset }) => {
                 let heading = if velocity == [0.0, 0.0] { 0.0 } else { libm::atan2(velocity[1], velocity[0]) };
                 RefSample {
                     eta: V3::new(start[0] + velocity[0] * t, start[1] + velocity[1] * t, heading + heading_offset),
@@ -102,7 +107,7 @@ impl Reference {
                     eta_ddot: V3::zeros(),
                 }
             }
-            &Reference::FigureEight(FigureEight { center, amplitude: [ax, ay], rate: w, heading_offset }) => {
+            Reference::FigureEight(FigureEight { center, amplitude: [ax, ay], rate: w, heading_offset }) => {
                 let theta = w * t;
                 let (s1, c1) = libm::sincos(theta);
                 let (s2, c2) = libm::sincos(2.0 * theta);
@@ -151,8 +156,18 @@ mod tests {
             Reference::paper(),
             Reference::Circle(Circle { center: [1.0, -2.0], radius: 3.0, rate: -0.4, heading_offset: 0.3 }),
             Reference::Line(Line { start: [1.0, 2.0], velocity: [0.3, -0.2], heading_offset: 0.1 }),
-            Reference::FigureEight(FigureEight { center: [0.0, 0.0], amplitude: [3.0, 1.5], rate: 0.2, heading_offset: 0.0 }),
-            Reference::FigureEight(FigureEight { center: [1.0, 1.0], amplitude: [1.0, 2.0], rate: -0.5, heading_offset: 0.0 }),
+            Reference::FigureEight(FigureEight {
+                center: [0.0, 0.0],
+                amplitude: [3.0, 1.5],
+                rate: 0.2,
+                heading_offset: 0.0,
+            }),
+            Reference::FigureEight(FigureEight {
+                center: [1.0, 1.0],
+                amplitude: [1.0, 2.0],
+                rate: -0.5,
+                heading_offset: 0.0,
+            }),
         ]
     }
 

@@ -11,7 +11,7 @@ use std::path::Path;
 fn num(v: Option<f64>) -> String {
     match v {
         None => "—".into(),
-        Some(x) if x == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(x) if x.abs() >= 1e-2 && x.abs() < 1e4 => format!("{x:.4}"),
         Some(x) => format!("{x:.3e}"),
     }
@@ -37,9 +37,13 @@ pub fn metrics_table(loops: &[LoopMetrics]) -> String {
     let w = loops.first().map(|m| m.window).unwrap_or([0.0, 0.0]);
     row("observer".into(), "", &|m| m.observer.clone());
     row("controller".into(), "", &|m| m.controller.clone());
-    row("compensation (SPEC 7.4)".into(), "", &|m| m.compensation.map_or("—".into(), |c| format!("{c:?}").to_lowercase()));
+    row("compensation (SPEC 7.4)".into(), "", &|m| {
+        m.compensation.map_or("—".into(), |c| format!("{c:?}").to_lowercase())
+    });
     for i in 0..3 {
-        row(format!("max |e_{}|, t ≥ {} s", pose[i], w[0]), track_unit[i], &|m| num(m.max_abs_error_ss.map(|e| e[i])));
+        row(format!("max |e_{}|, t ≥ {} s", pose[i], w[0]), track_unit[i], &|m| {
+            num(m.max_abs_error_ss.map(|e| e[i]))
+        });
     }
     for i in 0..3 {
         row(format!("settle e_{} (band)", pose[i]), "s", &|m| num(m.settle_time[i]));
@@ -65,7 +69,9 @@ pub fn metrics_table(loops: &[LoopMetrics]) -> String {
     }
     row("∫‖τ‖² dt".into(), "N²·s", &|m| num(Some(m.control_energy)));
     for i in 0..3 {
-        row(format!("total variation τ_{}, ss", ["u", "v", "r"][i]), est_unit[i], &|m| num(m.tau_total_variation_ss.map(|e| e[i])));
+        row(format!("total variation τ_{}, ss", ["u", "v", "r"][i]), est_unit[i], &|m| {
+            num(m.tau_total_variation_ss.map(|e| e[i]))
+        });
     }
     row("eq 26 κ1 (> 0 holds)".into(), "1/s", &|m| num(m.stability.as_ref().map(|s| s.kappa1)));
     row("status".into(), "", &|m| status_text(&m.status));
@@ -108,8 +114,18 @@ pub fn claims_text(r: &ClaimsReport) -> String {
                 None => "n/a ",
             };
             let _ = writeln!(out, "  [{mark}] {} — {}", k.description, k.criterion);
-            let figs: Vec<String> =
-                k.figures.iter().map(|f| format!("{} = {}{}", f.label, num(f.value), if f.unit.is_empty() { String::new() } else { format!(" {}", f.unit) })).collect();
+            let figs: Vec<String> = k
+                .figures
+                .iter()
+                .map(|f| {
+                    format!(
+                        "{} = {}{}",
+                        f.label,
+                        num(f.value),
+                        if f.unit.is_empty() { String::new() } else { format!(" {}", f.unit) }
+                    )
+                })
+                .collect();
             for chunk in figs.chunks(2) {
                 let _ = writeln!(out, "         {}", chunk.join("; "));
             }

@@ -94,7 +94,15 @@ impl AxisValues {
                 span(s)?;
                 let n = s.num as usize;
                 // start + (stop − start)·i/(n−1), with the last value exactly `stop`.
-                (0..n).map(|i| if i + 1 == n && n > 1 { s.stop } else { s.start + (s.stop - s.start) * (i as f64) / ((n.max(2) - 1) as f64) }).collect()
+                (0..n)
+                    .map(|i| {
+                        if i + 1 == n && n > 1 {
+                            s.stop
+                        } else {
+                            s.start + (s.stop - s.start) * (i as f64) / ((n.max(2) - 1) as f64)
+                        }
+                    })
+                    .collect()
             }
             AxisValues::Logspace(s) => {
                 span(s)?;
@@ -272,7 +280,10 @@ impl Sweep {
             }
             for (i, id) in sel.iter().enumerate() {
                 if !ids.contains(&id.as_str()) {
-                    return Err(err(format!("loops[{i}]"), format!("no loop {id:?} in base; it has {}", ids.join(", "))));
+                    return Err(err(
+                        format!("loops[{i}]"),
+                        format!("no loop {id:?} in base; it has {}", ids.join(", ")),
+                    ));
                 }
             }
         }
@@ -284,7 +295,12 @@ impl Sweep {
                 for (i, name) in sel.iter().enumerate() {
                     match all.iter().find(|a| **a == name.as_str()) {
                         Some(a) => g.push(*a),
-                        None => return Err(err(format!("metrics[{i}]"), format!("unknown metric {name:?}; choose from {}", all.join(", ")))),
+                        None => {
+                            return Err(err(
+                                format!("metrics[{i}]"),
+                                format!("unknown metric {name:?}; choose from {}", all.join(", ")),
+                            ))
+                        }
                     }
                 }
                 g
@@ -293,7 +309,13 @@ impl Sweep {
         let columns = METRIC_GROUPS
             .iter()
             .filter(|(g, _)| groups.contains(g))
-            .flat_map(|(g, sfx)| if sfx.is_empty() { vec![g.to_string()] } else { sfx.iter().map(|s| format!("{g}_{s}")).collect() })
+            .flat_map(|(g, sfx)| {
+                if sfx.is_empty() {
+                    vec![g.to_string()]
+                } else {
+                    sfx.iter().map(|s| format!("{g}_{s}")).collect()
+                }
+            })
             .collect();
         let base = serde_json::to_value(&spec.base).map_err(|e| err("base", e.to_string()))?;
         let sweep = Self { spec, base, axes, groups, columns };
@@ -435,8 +457,9 @@ pub fn spec_from_json(text: &str) -> Result<SweepSpec, ConfigError> {
 
 pub fn spec_from_value(mut v: Value) -> Result<SweepSpec, ConfigError> {
     if let Some(name) = v.get("base").and_then(Value::as_str).map(str::to_string) {
-        let s = Scenario::preset(&name)
-            .ok_or_else(|| err("base", format!("unknown preset {name:?}; choose one of {}", Scenario::PRESETS.join(", "))))?;
+        let s = Scenario::preset(&name).ok_or_else(|| {
+            err("base", format!("unknown preset {name:?}; choose one of {}", Scenario::PRESETS.join(", ")))
+        })?;
         v["base"] = serde_json::to_value(s).expect("presets serialise");
     }
     serde_path_to_error::deserialize(&v).map_err(|e| {
@@ -481,7 +504,11 @@ pub fn merge(shards: &[String], expected_points: Option<usize>) -> Result<String
             if line.is_empty() {
                 continue;
             }
-            let idx = line.split(',').next().and_then(|x| x.parse::<usize>().ok()).ok_or_else(|| format!("shard {s} line {}: no grid index", n + 2))?;
+            let idx = line
+                .split(',')
+                .next()
+                .and_then(|x| x.parse::<usize>().ok())
+                .ok_or_else(|| format!("shard {s} line {}: no grid index", n + 2))?;
             rows.push((idx, rows.len(), line));
         }
     }
@@ -505,7 +532,10 @@ pub fn merge(shards: &[String], expected_points: Option<usize>) -> Result<String
     }
     let want = per_point[0];
     if let Some(i) = per_point.iter().position(|c| *c != want) {
-        return Err(format!("point {i} has {} rows, point 0 has {want}: a shard was given twice or is incomplete", per_point[i]));
+        return Err(format!(
+            "point {i} has {} rows, point 0 has {want}: a shard was given twice or is incomplete",
+            per_point[i]
+        ));
     }
     let mut out = String::with_capacity(rows.iter().map(|r| r.2.len() + 1).sum::<usize>() + header.len() + 1);
     out.push_str(header);
@@ -541,12 +571,19 @@ mod tests {
         assert!((log[1] - 1e-2).abs() < 1e-17);
         assert_eq!(log[2], 1e-1);
         assert_eq!(AxisValues::Linspace(Span { start: 2.0, stop: 3.0, num: 1 }).values().unwrap(), vec![2.0]);
-        assert!(AxisValues::Logspace(Span { start: 0.0, stop: 1.0, num: 3 }).values().unwrap_err().contains("start > 0"));
+        assert!(AxisValues::Logspace(Span { start: 0.0, stop: 1.0, num: 3 })
+            .values()
+            .unwrap_err()
+            .contains("start > 0"));
     }
 
     #[test]
     fn paths_set_numbers_and_gain_vectors() {
-        let sw = Sweep::new(spec(vec![axis("loops[*].controller.k2", vec![4.0]), axis("plant.model_error", vec![0.2, 0.3])])).unwrap();
+        let sw = Sweep::new(spec(vec![
+            axis("loops[*].controller.k2", vec![4.0]),
+            axis("plant.model_error", vec![0.2, 0.3]),
+        ]))
+        .unwrap();
         assert_eq!(sw.len(), 2);
         assert_eq!(sw.point(1), vec![4.0, 0.3]);
         let s = sw.scenario(1).unwrap();
@@ -575,10 +612,16 @@ mod tests {
         let e = Sweep::new(spec(vec![axis("plant", vec![1.0])])).unwrap_err();
         assert!(e.message.contains("is not a number or a list of numbers"), "{e}");
         let e = Sweep::new(spec(vec![axis("loops[0].observer.beta1", vec![0.7, 1.2])])).unwrap_err();
-        assert_eq!(e.to_string(), "loops[0].observer.beta1: must be in (0.5, 1), got 1.2 (sweep point 1: loops[0].observer.beta1 = 1.2)");
+        assert_eq!(
+            e.to_string(),
+            "loops[0].observer.beta1: must be in (0.5, 1), got 1.2 (sweep point 1: loops[0].observer.beta1 = 1.2)"
+        );
         let mut sp = spec(vec![axis("plant.model_error", vec![0.1])]);
         sp.loops = Some(vec!["nope".into()]);
-        assert_eq!(Sweep::new(sp).unwrap_err().to_string(), "loops[0]: no loop \"nope\" in base; it has proposed_ftdo, proposed_hgdo, traditional_bsmc");
+        assert_eq!(
+            Sweep::new(sp).unwrap_err().to_string(),
+            "loops[0]: no loop \"nope\" in base; it has proposed_ftdo, proposed_hgdo, traditional_bsmc"
+        );
         let mut sp = spec(vec![axis("plant.model_error", vec![0.1])]);
         sp.metrics = Some(vec!["speed".into()]);
         assert!(Sweep::new(sp).unwrap_err().to_string().starts_with("metrics[0]: unknown metric \"speed\""));
@@ -591,7 +634,7 @@ mod tests {
         let a = format!("{h}\n0,1,x\n2,3,x\n");
         let b = format!("{h}\n1,2,x\n");
         assert_eq!(merge(&[a.clone(), b.clone()], Some(3)).unwrap(), format!("{h}\n0,1,x\n1,2,x\n2,3,x\n"));
-        assert!(merge(&[a.clone()], Some(3)).unwrap_err().contains("point 1 is missing"));
+        assert!(merge(std::slice::from_ref(&a), Some(3)).unwrap_err().contains("point 1 is missing"));
         assert!(merge(&[a.clone(), b.clone(), b.clone()], None).unwrap_err().contains("point 1 has 2 rows"));
         assert!(merge(&[a, "index,b,loop\n1,2,x\n".into()], None).unwrap_err().contains("different header"));
     }

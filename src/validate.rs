@@ -116,7 +116,10 @@ pub fn validate(s: &Scenario) -> Report {
                 let p = format!("disturbance.dofs[{i}]");
                 c.finite(&format!("{p}.bias"), d.bias);
                 if d.terms.len() > MAX_TERMS {
-                    c.fail(&format!("{p}.terms"), format!("must have at most {MAX_TERMS} terms, got {}", d.terms.len()));
+                    c.fail(
+                        &format!("{p}.terms"),
+                        format!("must have at most {MAX_TERMS} terms, got {}", d.terms.len()),
+                    );
                 }
                 for (j, t) in d.terms.iter().enumerate() {
                     let q = format!("{p}.terms[{j}]");
@@ -137,7 +140,10 @@ pub fn validate(s: &Scenario) -> Report {
         if n > MAX_STEPS as f64 {
             c.fail(
                 "integrator.dt",
-                format!("t_end / dt = {n:.0} steps; at most {MAX_STEPS} are allowed (use dt ≥ {} s)", ig.t_end / MAX_STEPS as f64),
+                format!(
+                    "t_end / dt = {n:.0} steps; at most {MAX_STEPS} are allowed (use dt ≥ {} s)",
+                    ig.t_end / MAX_STEPS as f64
+                ),
             );
         } else {
             steps = Some(n as u64);
@@ -148,7 +154,10 @@ pub fn validate(s: &Scenario) -> Report {
             }) {
                 let r = p / ig.dt;
                 if (r - r.round()).abs() > 1e-9 * r {
-                    c.fail("integrator.control_period", format!("must be a whole multiple of dt = {} s, got {p} s ({r} steps)", ig.dt));
+                    c.fail(
+                        "integrator.control_period",
+                        format!("must be a whole multiple of dt = {} s, got {p} s ({r} steps)", ig.dt),
+                    );
                 }
             }
         }
@@ -190,7 +199,9 @@ pub fn validate(s: &Scenario) -> Report {
         match &l.controller {
             ControllerConfig::Proposed(g) => {
                 let q = format!("{p}.controller");
-                for (name, v) in [("k1", &g.k1), ("k2", &g.k2), ("k3", &g.k3), ("k4", &g.k4), ("rho1", &g.rho1), ("rho2", &g.rho2)] {
+                for (name, v) in
+                    [("k1", &g.k1), ("k2", &g.k2), ("k3", &g.k3), ("k4", &g.k4), ("rho1", &g.rho1), ("rho2", &g.rho2)]
+                {
                     c.gains(&format!("{q}.{name}"), v);
                 }
                 c.num(&format!("{q}.delta"), g.delta, "> 0", |x| x > 0.0);

@@ -45,7 +45,11 @@ fn js_to_json(v: &JsValue, depth: usize) -> Result<serde_json::Value, ConfigErro
         return Ok(match serde_json::Number::from_f64(x) {
             // Whole numbers stay integers so that `every: 10` still reads as a u64.
             Some(_) if x.fract() == 0.0 && x.abs() < 9.007_199_254_740_992e15 => {
-                if x >= 0.0 { Value::from(x as u64) } else { Value::from(x as i64) }
+                if x >= 0.0 {
+                    Value::from(x as u64)
+                } else {
+                    Value::from(x as i64)
+                }
             }
             Some(n) => Value::Number(n),
             None => Value::String(format!("{x}").replace("inf", "Infinity")),
@@ -67,7 +71,10 @@ fn js_to_json(v: &JsValue, depth: usize) -> Result<serde_json::Value, ConfigErro
         }
         return Ok(Value::Object(map));
     }
-    Err(ConfigError { path: String::new(), message: format!("expected a JSON-like value, got {}", v.js_typeof().as_string().unwrap_or_default()) })
+    Err(ConfigError {
+        path: String::new(),
+        message: format!("expected a JSON-like value, got {}", v.js_typeof().as_string().unwrap_or_default()),
+    })
 }
 
 fn scenario_from_js(v: &JsValue) -> Result<Scenario, ConfigError> {
@@ -110,7 +117,9 @@ impl WasmSimulation {
 
     /// Like the constructor, but keeps metrics only (no channels), as sweeps do.
     #[wasm_bindgen(js_name = metricsOnly)]
-    pub fn metrics_only(#[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue) -> Result<WasmSimulation, JsError> {
+    pub fn metrics_only(
+        #[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue,
+    ) -> Result<WasmSimulation, JsError> {
         Self::create(config, false)
     }
 
@@ -199,7 +208,9 @@ impl WasmSimulation {
     /// One recorded channel as a new `Float64Array` (a copy of the samples so far).
     pub fn channel(&self, loop_id: &str, name: &str) -> Result<js_sys::Float64Array, JsError> {
         let l = self.find(loop_id)?;
-        let rec = l.recorder().ok_or_else(|| JsError::new("this simulation keeps metrics only (metricsOnly): no channels"))?;
+        let rec = l
+            .recorder()
+            .ok_or_else(|| JsError::new("this simulation keeps metrics only (metricsOnly): no channels"))?;
         let data = rec.channel(name).ok_or_else(|| {
             JsError::new(&format!("loop {loop_id:?} has no channel {name:?}; it has {}", l.channel_names().join(", ")))
         })?;
@@ -307,8 +318,9 @@ pub fn presets() -> Vec<String> {
 /// A preset scenario by name (`case1`, `case2`, …).
 #[wasm_bindgen(unchecked_return_type = "Scenario")]
 pub fn preset(name: &str) -> Result<JsValue, JsError> {
-    let s = Scenario::preset(name)
-        .ok_or_else(|| JsError::new(&format!("unknown preset {name:?}; choose one of {}", Scenario::PRESETS.join(", "))))?;
+    let s = Scenario::preset(name).ok_or_else(|| {
+        JsError::new(&format!("unknown preset {name:?}; choose one of {}", Scenario::PRESETS.join(", ")))
+    })?;
     to_js(&s)
 }
 
@@ -325,7 +337,10 @@ pub fn validate(#[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsVal
 /// Runs the paper's three loops in both cases and checks its five claims; claims 1–4 on `case`
 /// (1 or 2), with the compensation reading `"literal"` (default) or `"active"`.
 #[wasm_bindgen(js_name = checkClaims, unchecked_return_type = "ClaimsReport")]
-pub fn check_claims(case: u8, #[wasm_bindgen(unchecked_param_type = "Compensation | undefined")] compensation: JsValue) -> Result<JsValue, JsError> {
+pub fn check_claims(
+    case: u8,
+    #[wasm_bindgen(unchecked_param_type = "Compensation | undefined")] compensation: JsValue,
+) -> Result<JsValue, JsError> {
     if case != 1 && case != 2 {
         return Err(JsError::new(&format!("case: must be 1 or 2, got {case}")));
     }
@@ -340,7 +355,9 @@ pub fn check_claims(case: u8, #[wasm_bindgen(unchecked_param_type = "Compensatio
 /// Eq 26's sufficient stability conditions for the proposed controller's gains (the
 /// `controller` object of a loop with `type: "proposed"`), without running anything.
 #[wasm_bindgen(js_name = stabilityConditions, unchecked_return_type = "StabilityConditions")]
-pub fn stability_conditions(#[wasm_bindgen(unchecked_param_type = "CfBsmcGains")] gains: JsValue) -> Result<JsValue, JsError> {
+pub fn stability_conditions(
+    #[wasm_bindgen(unchecked_param_type = "CfBsmcGains")] gains: JsValue,
+) -> Result<JsValue, JsError> {
     let mut j = js_to_json(&gains, 0).map_err(err)?;
     if let Some(o) = j.as_object_mut() {
         o.remove("type");

@@ -35,7 +35,14 @@ fn run_writes_csv_that_reads_back_to_the_same_bits() {
     s.integrator.t_end = 2.0;
     let cfg = dir.join("s.json");
     std::fs::write(&cfg, s.to_json()).unwrap();
-    let out = bin().args(["run", "--config"]).arg(&cfg).arg("--out").arg(dir.join("out")).args(["--every", "1"]).output().unwrap();
+    let out = bin()
+        .args(["run", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .args(["--every", "1"])
+        .output()
+        .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 
     s.recorder.every = 1;
@@ -47,7 +54,10 @@ fn run_writes_csv_that_reads_back_to_the_same_bits() {
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();
         let rec = l.recorder().unwrap();
         assert_eq!(header, rec.names());
-        let mut expected_prefix = vec!["t", "x", "y", "psi", "u", "v", "r", "x_d", "y_d", "psi_d", "e_x", "e_y", "e_psi", "tau_u", "tau_v", "tau_r", "taud_u", "taud_v", "taud_r"];
+        let mut expected_prefix = vec![
+            "t", "x", "y", "psi", "u", "v", "r", "x_d", "y_d", "psi_d", "e_x", "e_y", "e_psi", "tau_u", "tau_v",
+            "tau_r", "taud_u", "taud_v", "taud_r",
+        ];
         if l.id() != "traditional_bsmc" {
             expected_prefix.extend(["taudhat_u", "taudhat_v", "taudhat_r"]);
         }
@@ -60,7 +70,8 @@ fn run_writes_csv_that_reads_back_to_the_same_bits() {
             }
         }
     }
-    let m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/metrics.json")).unwrap()).unwrap();
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/metrics.json")).unwrap()).unwrap();
     assert_eq!(m["loops"].as_array().unwrap().len(), 3);
     assert_eq!(m["status"]["state"], "finished");
     let native = serde_json::to_value(sim.metrics()).unwrap();
@@ -112,7 +123,15 @@ fn compare_prints_tables_and_claims() {
     let out = bin().args(["compare", "--case", "1"]).output().unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    for needle in ["proposed_ftdo", "proposed_hgdo", "traditional_bsmc", "max |e_x|", "claim 1 ", "claim 5 ", "compensation reading: Literal"] {
+    for needle in [
+        "proposed_ftdo",
+        "proposed_hgdo",
+        "traditional_bsmc",
+        "max |e_x|",
+        "claim 1 ",
+        "claim 5 ",
+        "compensation reading: Literal",
+    ] {
         assert!(text.contains(needle), "missing {needle}");
     }
     let out = bin().args(["compare", "--case", "2", "--json", "--compensation", "active"]).output().unwrap();
@@ -121,7 +140,10 @@ fn compare_prints_tables_and_claims() {
     assert_eq!(r.case, 2);
     assert_eq!(r.claims.len(), 5);
     assert_eq!(r.compensation, rov_sim::control::Compensation::Active);
-    assert!(r.case2.iter().all(|m| m.compensation.is_none() || m.compensation == Some(rov_sim::control::Compensation::Active)));
+    assert!(r
+        .case2
+        .iter()
+        .all(|m| m.compensation.is_none() || m.compensation == Some(rov_sim::control::Compensation::Active)));
 }
 
 #[test]

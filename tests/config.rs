@@ -44,41 +44,108 @@ fn errors_after(edit: impl FnOnce(&mut Value)) -> Vec<String> {
 }
 
 #[test]
+#[allow(clippy::type_complexity)]
 fn each_invalid_field_gives_its_message() {
     let cases: Vec<(Box<dyn FnOnce(&mut Value)>, &str)> = vec![
-        (Box::new(|v| v["loops"][0]["observer"]["beta1"] = json!(1.2)), "loops[0].observer.beta1: must be in (0.5, 1), got 1.2"),
-        (Box::new(|v| v["loops"][0]["observer"]["beta1"] = json!(0.5)), "loops[0].observer.beta1: must be in (0.5, 1), got 0.5"),
-        (Box::new(|v| v["loops"][0]["observer"]["beta2"] = json!(2.0)), "loops[0].observer.beta2: must be in (1, 2), got 2"),
-        (Box::new(|v| v["loops"][0]["observer"]["k2"][1] = json!(-1.0)), "loops[0].observer.k2[1]: must be ≥ 0, got -1"),
+        (
+            Box::new(|v| v["loops"][0]["observer"]["beta1"] = json!(1.2)),
+            "loops[0].observer.beta1: must be in (0.5, 1), got 1.2",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["observer"]["beta1"] = json!(0.5)),
+            "loops[0].observer.beta1: must be in (0.5, 1), got 0.5",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["observer"]["beta2"] = json!(2.0)),
+            "loops[0].observer.beta2: must be in (1, 2), got 2",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["observer"]["k2"][1] = json!(-1.0)),
+            "loops[0].observer.k2[1]: must be ≥ 0, got -1",
+        ),
         (Box::new(|v| v["loops"][1]["observer"]["k"][2] = json!(0.0)), "loops[1].observer.k[2]: must be > 0, got 0"),
-        (Box::new(|v| v["loops"][0]["controller"]["lambda"] = json!(1.0)), "loops[0].controller.lambda: must be in (0, 1), got 1"),
-        (Box::new(|v| v["loops"][0]["controller"]["omega_n"] = json!(0.0)), "loops[0].controller.omega_n: must be > 0 (rad/s), got 0"),
-        (Box::new(|v| v["loops"][0]["controller"]["delta"] = json!(-0.01)), "loops[0].controller.delta: must be > 0, got -0.01"),
-        (Box::new(|v| v["loops"][0]["controller"]["k4"][0] = json!(-3.0)), "loops[0].controller.k4[0]: must be ≥ 0, got -3"),
-        (Box::new(|v| v["loops"][2]["controller"]["k5"][2] = json!(-1.0)), "loops[2].controller.k5[2]: must be ≥ 0, got -1"),
+        (
+            Box::new(|v| v["loops"][0]["controller"]["lambda"] = json!(1.0)),
+            "loops[0].controller.lambda: must be in (0, 1), got 1",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["controller"]["omega_n"] = json!(0.0)),
+            "loops[0].controller.omega_n: must be > 0 (rad/s), got 0",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["controller"]["delta"] = json!(-0.01)),
+            "loops[0].controller.delta: must be > 0, got -0.01",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["controller"]["k4"][0] = json!(-3.0)),
+            "loops[0].controller.k4[0]: must be ≥ 0, got -3",
+        ),
+        (
+            Box::new(|v| v["loops"][2]["controller"]["k5"][2] = json!(-1.0)),
+            "loops[2].controller.k5[2]: must be ≥ 0, got -1",
+        ),
         (Box::new(|v| v["integrator"]["dt"] = json!(0.0)), "integrator.dt: must be > 0 (s), got 0"),
         (Box::new(|v| v["integrator"]["t_end"] = json!(-5.0)), "integrator.t_end: must be > 0 (s), got -5"),
-        (Box::new(|v| v["integrator"]["dt"] = json!(1e-6)), "integrator.dt: t_end / dt = 100000000 steps; at most 10000000 are allowed (use dt ≥ 0.00001 s)"),
-        (Box::new(|v| v["integrator"]["control_period"] = json!(0.0015)), "integrator.control_period: must be a whole multiple of dt = 0.001 s, got 0.0015 s (1.5 steps)"),
-        (Box::new(|v| v["integrator"]["control_period"] = json!(0.0005)), "integrator.control_period: must be in [dt, t_end] = [0.001, 100] s, got 0.0005"),
+        (
+            Box::new(|v| v["integrator"]["dt"] = json!(1e-6)),
+            "integrator.dt: t_end / dt = 100000000 steps; at most 10000000 are allowed (use dt ≥ 0.00001 s)",
+        ),
+        (
+            Box::new(|v| v["integrator"]["control_period"] = json!(0.0015)),
+            "integrator.control_period: must be a whole multiple of dt = 0.001 s, got 0.0015 s (1.5 steps)",
+        ),
+        (
+            Box::new(|v| v["integrator"]["control_period"] = json!(0.0005)),
+            "integrator.control_period: must be in [dt, t_end] = [0.001, 100] s, got 0.0005",
+        ),
         (Box::new(|v| v["plant"]["nominal"]["m"][0] = json!(0.0)), "plant.nominal.m[0]: must be > 0, got 0"),
         (Box::new(|v| v["plant"]["model_error"] = json!(-1.0)), "plant.model_error: must be > −1, got -1"),
         (Box::new(|v| v["reference"]["radius"] = json!(0.0)), "reference.radius: must be > 0, got 0"),
-        (Box::new(|v| v["metrics"] = json!({"steady_window": 1.5})), "metrics.steady_window: must be in (0, 1], got 1.5"),
+        (
+            Box::new(|v| v["metrics"] = json!({"steady_window": 1.5})),
+            "metrics.steady_window: must be in (0, 1], got 1.5",
+        ),
         (Box::new(|v| v["recorder"]["every"] = json!(0)), "recorder.every: must be ≥ 1 (steps)"),
         (Box::new(|v| v["divergence_bound"] = json!(0.0)), "divergence_bound: must be > 0, got 0"),
-        (Box::new(|v| v["loops"][1]["id"] = json!("proposed_ftdo")), "loops[1].id: must be unique, \"proposed_ftdo\" is used twice"),
-        (Box::new(|v| v["loops"][0]["id"] = json!("../etc")), "loops[0].id: must be 1–64 characters from A–Z a–z 0–9 _ -, got \"../etc\""),
+        (
+            Box::new(|v| v["loops"][1]["id"] = json!("proposed_ftdo")),
+            "loops[1].id: must be unique, \"proposed_ftdo\" is used twice",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["id"] = json!("../etc")),
+            "loops[0].id: must be 1–64 characters from A–Z a–z 0–9 _ -, got \"../etc\"",
+        ),
         (Box::new(|v| v["loops"] = json!([])), "loops: must list 1 to 8 loops, got 0"),
         // Type errors come from the parser, with the path.
-        (Box::new(|v| v["integrator"]["dt"] = json!("fast")), "integrator.dt: invalid type: string \"fast\", expected f64"),
-        (Box::new(|v| v["loops"][0]["observer"]["type"] = json!("kalman")), "loops[0].observer.type: unknown variant `kalman`, expected one of `none`, `ftdo`, `hgdo`"),
-        (Box::new(|v| v["loops"][0]["controller"]["k1"] = json!([1.0, 2.0])), "loops[0].controller.k1: invalid length 2, expected an array of length 3"),
+        (
+            Box::new(|v| v["integrator"]["dt"] = json!("fast")),
+            "integrator.dt: invalid type: string \"fast\", expected f64",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["observer"]["type"] = json!("kalman")),
+            "loops[0].observer.type: unknown variant `kalman`, expected one of `none`, `ftdo`, `hgdo`",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["controller"]["k1"] = json!([1.0, 2.0])),
+            "loops[0].controller.k1: invalid length 2, expected an array of length 3",
+        ),
         (Box::new(|v| v["reference"]["rate"] = json!(null)), "reference.rate: invalid type: null, expected f64"),
         (Box::new(|v| v["disturbance"] = json!({"type": "zero", "scale": 1})), "disturbance: unknown field `scale`"),
-        (Box::new(|v| v["loops"][2]["observer"] = json!({"type": "none", "k": [1, 1, 1]})), "loops[2].observer: unknown field `k`"),
-        (Box::new(|v| v["disturbance"] = json!({"type": "sinusoids", "dofs": [{}, {}, {"terms": [{"amplitude": 1, "frequency": "x"}]}]})), "disturbance.dofs[2].terms[0].frequency: invalid type: string \"x\", expected f64"),
-        (Box::new(|v| v["loops"][0]["controller"]["compensation"] = json!("sometimes")), "loops[0].controller.compensation: unknown variant `sometimes`, expected `literal` or `active`"),
+        (
+            Box::new(|v| v["loops"][2]["observer"] = json!({"type": "none", "k": [1, 1, 1]})),
+            "loops[2].observer: unknown field `k`",
+        ),
+        (
+            Box::new(|v| {
+                v["disturbance"] =
+                    json!({"type": "sinusoids", "dofs": [{}, {}, {"terms": [{"amplitude": 1, "frequency": "x"}]}]})
+            }),
+            "disturbance.dofs[2].terms[0].frequency: invalid type: string \"x\", expected f64",
+        ),
+        (
+            Box::new(|v| v["loops"][0]["controller"]["compensation"] = json!("sometimes")),
+            "loops[0].controller.compensation: unknown variant `sometimes`, expected `literal` or `active`",
+        ),
     ];
     for (edit, expected) in cases {
         let errs = errors_after(edit);
@@ -100,8 +167,14 @@ fn all_problems_are_listed_not_only_the_first() {
 #[test]
 fn unknown_fields_are_rejected() {
     for (path, expected) in [
-        (vec!["integrator"], "integrator.colour: unknown field `colour`, expected one of `method`, `dt`, `t_end`, `control_period`"),
-        (vec!["loops", "0", "observer"], "loops[0].observer.colour: unknown field `colour`, expected one of `k1`, `k2`, `beta1`, `beta2`"),
+        (
+            vec!["integrator"],
+            "integrator.colour: unknown field `colour`, expected one of `method`, `dt`, `t_end`, `control_period`",
+        ),
+        (
+            vec!["loops", "0", "observer"],
+            "loops[0].observer.colour: unknown field `colour`, expected one of `k1`, `k2`, `beta1`, `beta2`",
+        ),
         (vec![], "colour: unknown field `colour`"),
     ] {
         let errs = errors_after(|v| {
@@ -123,10 +196,18 @@ fn unknown_fields_are_rejected() {
 fn non_finite_numbers_from_code_are_refused() {
     // JSON cannot carry NaN, but a struct built in code (or from JS) can.
     let mut s = Scenario::paper_case(1);
-    s.reference = rov_sim::reference::Reference::Circle(rov_sim::reference::Circle { center: [0.0, 0.0], radius: f64::NAN, rate: 0.25, heading_offset: 0.0 });
+    s.reference = rov_sim::reference::Reference::Circle(rov_sim::reference::Circle {
+        center: [0.0, 0.0],
+        radius: f64::NAN,
+        rate: 0.25,
+        heading_offset: 0.0,
+    });
     s.initial.nu[1] = f64::INFINITY;
     let errs: Vec<String> = validate(&s).errors.iter().map(|e| e.to_string()).collect();
-    assert_eq!(errs, ["initial.nu[1]: must be a finite number, got inf", "reference.radius: must be a finite number > 0, got NaN"]);
+    assert_eq!(
+        errs,
+        ["initial.nu[1]: must be a finite number, got inf", "reference.radius: must be a finite number > 0, got NaN"]
+    );
     assert!(Simulation::new(s).is_err());
 }
 

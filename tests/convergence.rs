@@ -42,7 +42,11 @@ fn ratios(s: &Scenario, h0: f64) -> Vec<f64> {
 }
 
 fn traditional() -> LoopConfig {
-    LoopConfig { id: "t".into(), observer: ObserverConfig::None {}, controller: ControllerConfig::Traditional(BsmcGains::default()) }
+    LoopConfig {
+        id: "t".into(),
+        observer: ObserverConfig::None {},
+        controller: ControllerConfig::Traditional(BsmcGains::default()),
+    }
 }
 
 fn proposed_hgdo() -> LoopConfig {

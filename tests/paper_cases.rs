@@ -130,7 +130,10 @@ fn recorded_channels_mean_what_they_say() {
             assert_eq!(t[k], k as f64 * 1e-3);
             let d = s.reference.sample(t[k]);
             assert_eq!([ch("x_d")[k], ch("y_d")[k], ch("psi_d")[k]], [d.eta.x, d.eta.y, d.eta.z]);
-            assert_eq!([ch("e_x")[k], ch("e_y")[k], ch("e_psi")[k]], [x[k] - d.eta.x, y[k] - d.eta.y, psi[k] - d.eta.z]);
+            assert_eq!(
+                [ch("e_x")[k], ch("e_y")[k], ch("e_psi")[k]],
+                [x[k] - d.eta.x, y[k] - d.eta.y, psi[k] - d.eta.z]
+            );
             // τ_d = (τ_do − μτ)/(1 + μ), eq 4, from the recorded τ.
             let tau = V3::new(ch("tau_u")[k], ch("tau_v")[k], ch("tau_r")[k]);
             let tau_d = (dist.at(t[k]) - tau * mu) / (1.0 + mu);

@@ -45,7 +45,10 @@ fn parallel_equals_sequential() {
     base.integrator.t_end = 2.0;
     let spec = SweepSpec {
         base,
-        axes: vec![Axis { path: "loops[*].controller.k2".into(), values: AxisValues::List(vec![1.0, 2.0, 3.0, 4.0, 5.0]) }],
+        axes: vec![Axis {
+            path: "loops[*].controller.k2".into(),
+            values: AxisValues::List(vec![1.0, 2.0, 3.0, 4.0, 5.0]),
+        }],
         loops: Some(vec!["traditional_bsmc".into(), "proposed_ftdo".into()]),
         metrics: Some(vec!["iae".into(), "kappa1".into()]),
     };
@@ -87,7 +90,17 @@ fn sharded_and_merged_equals_unsharded() {
     let p = |name: &str| dir.join(name).to_str().unwrap().to_string();
     run(&["sweep", "--spec", &p("spec.json"), "--out", &p("all.csv")]);
     for k in 0..3 {
-        run(&["sweep", "--spec", &p("spec.json"), "--out", &p(&format!("s{k}.csv")), "--shard", &format!("{k}/3"), "--threads", "1"]);
+        run(&[
+            "sweep",
+            "--spec",
+            &p("spec.json"),
+            "--out",
+            &p(&format!("s{k}.csv")),
+            "--shard",
+            &format!("{k}/3"),
+            "--threads",
+            "1",
+        ]);
     }
     // Shards in any order.
     run(&["merge", "--spec", &p("spec.json"), "--out", &p("merged.csv"), &p("s2.csv"), &p("s0.csv"), &p("s1.csv")]);
@@ -95,7 +108,10 @@ fn sharded_and_merged_equals_unsharded() {
     assert_eq!(all.lines().count(), 1 + 12 * 3);
     assert_eq!(std::fs::read_to_string(dir.join("merged.csv")).unwrap(), all);
     // A missing shard is caught.
-    let out = bin().args(["merge", "--spec", &p("spec.json"), "--out", &p("bad.csv"), &p("s0.csv"), &p("s1.csv")]).output().unwrap();
+    let out = bin()
+        .args(["merge", "--spec", &p("spec.json"), "--out", &p("bad.csv"), &p("s0.csv"), &p("s1.csv")])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("is missing"));
 }
@@ -105,10 +121,18 @@ fn bad_axes_get_config_style_errors() {
     let dir = std::env::temp_dir().join(format!("rov-sweep-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (spec, expected) in [
-        (r#"{"base": "case1", "axes": [{"path": "plant.mass", "values": {"list": [1]}}]}"#, "axes[0].path: \"plant.mass\": no field \"mass\" here"),
-        (r#"{"base": "case1", "axes": [{"path": "loops[0].observer.beta2", "values": {"list": [1.5, 2.5]}}]}"#,
-         "loops[0].observer.beta2: must be in (1, 2), got 2.5 (sweep point 1: loops[0].observer.beta2 = 2.5)"),
-        (r#"{"base": "case1", "axes": [{"path": "plant.model_error", "values": {"linspace": {"start": 0, "stop": 1}}}]}"#, "axes[0].values"),
+        (
+            r#"{"base": "case1", "axes": [{"path": "plant.mass", "values": {"list": [1]}}]}"#,
+            "axes[0].path: \"plant.mass\": no field \"mass\" here",
+        ),
+        (
+            r#"{"base": "case1", "axes": [{"path": "loops[0].observer.beta2", "values": {"list": [1.5, 2.5]}}]}"#,
+            "loops[0].observer.beta2: must be in (1, 2), got 2.5 (sweep point 1: loops[0].observer.beta2 = 2.5)",
+        ),
+        (
+            r#"{"base": "case1", "axes": [{"path": "plant.model_error", "values": {"linspace": {"start": 0, "stop": 1}}}]}"#,
+            "axes[0].values",
+        ),
         (r#"{"base": "case9", "axes": []}"#, "base: unknown preset \"case9\""),
         (r#"{"base": "case1", "axes": [], "colour": 1}"#, "unknown field `colour`"),
         (r#"{"base": {"name": 3}, "axes": []}"#, "base.name: invalid type"),

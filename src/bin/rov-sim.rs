@@ -12,7 +12,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "rov-sim", version, about = "Underwater-vehicle trajectory tracking: FTDO + command-filtered backstepping SMC (Luo et al. 2023, DOI 10.3404/j.issn.1672-7649.2023.24.020)")]
+#[command(
+    name = "rov-sim",
+    version,
+    about = "Underwater-vehicle trajectory tracking: FTDO + command-filtered backstepping SMC (Luo et al. 2023, DOI 10.3404/j.issn.1672-7649.2023.24.020)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -91,7 +95,8 @@ enum Command {
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let (i, n) = s.split_once('/').ok_or("expected I/N, e.g. 0/4")?;
-    let (i, n): (usize, usize) = (i.parse().map_err(|_| "I must be a whole number")?, n.parse().map_err(|_| "N must be a whole number")?);
+    let (i, n): (usize, usize) =
+        (i.parse().map_err(|_| "I must be a whole number")?, n.parse().map_err(|_| "N must be a whole number")?);
     if n == 0 || i >= n {
         return Err(format!("need 0 ≤ I < N, got {i}/{n}"));
     }
@@ -122,7 +127,13 @@ fn main() -> ExitCode {
                 println!("{}", serde_json::to_string_pretty(&r).expect("serialisable"));
             } else {
                 let s = claims::case_scenario(case, reading);
-                println!("{} — {} dt = {} s, T = {} s\n", s.name, s.integrator.method.label(), s.integrator.dt, s.integrator.t_end);
+                println!(
+                    "{} — {} dt = {} s, T = {} s\n",
+                    s.name,
+                    s.integrator.method.label(),
+                    s.integrator.dt,
+                    s.integrator.t_end
+                );
                 println!("{}", report::metrics_table(if case == 1 { &r.case1 } else { &r.case2 }));
                 print!("{}", report::claims_text(&r));
             }
@@ -180,7 +191,8 @@ fn main() -> ExitCode {
             }
             let (k, n) = shard.unwrap_or((0, 1));
             let points: Vec<usize> = sw.shard(k, n).collect();
-            let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(points.len() as u64) };
+            let bar =
+                if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(points.len() as u64) };
             bar.set_style(
                 indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points, {per_sec}, eta {eta}")
                     .expect("valid template"),

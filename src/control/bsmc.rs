@@ -93,7 +93,11 @@ impl Controller for Bsmc {
         if self.subtract_estimate {
             tau -= tau_d_hat;
         }
-        ControlOutput { tau, dx: [eta_e, V3::zeros(), V3::zeros(), V3::zeros()], signals: [s1, s3, V3::zeros(), V3::zeros()] }
+        ControlOutput {
+            tau,
+            dx: [eta_e, V3::zeros(), V3::zeros(), V3::zeros()],
+            signals: [s1, s3, V3::zeros(), V3::zeros()],
+        }
     }
 
     fn state_names(&self) -> [&'static str; 4] {
@@ -133,8 +137,11 @@ mod tests {
         // reaches ~1e2 (rates up to k5 = 10 1/s on O(1) errors), so truncation reaches ~2e-7 at
         // h = 1e-4. A missing term (e.g. r·dJᵀ/dψ·w, of size ~0.25·|w|) would be off by > 1e-2.
         let nominal = Nominal::new(&VehicleParams::default());
-        let sys: ClosedLoop<_, _, 9> =
-            ClosedLoop::new(Plant { nominal: nominal.clone(), mu: 0.1 }, NoObserver, Bsmc::new(&BsmcGains::default(), &nominal));
+        let sys: ClosedLoop<_, _, 9> = ClosedLoop::new(
+            Plant { nominal: nominal.clone(), mu: 0.1 },
+            NoObserver,
+            Bsmc::new(&BsmcGains::default(), &nominal),
+        );
         let reference = Reference::paper();
         let dist = DisturbanceSignal::new(&Disturbance::paper(1.0));
         let exo = |t: f64| Exo { reference: reference.sample(t), tau_do: dist.at(t) };

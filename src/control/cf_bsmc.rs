@@ -192,20 +192,22 @@ impl Controller for CfBsmc {
     }
 
     fn signal_names(&self) -> &'static [[&'static str; 3]] {
-        &[
-            ["phi_u", "phi_v", "phi_r"],
-            ["ef_u", "ef_v", "ef_r"],
-            ["s1_x", "s1_y", "s1_psi"],
-            ["s2_u", "s2_v", "s2_r"],
-        ]
+        &[["phi_u", "phi_v", "phi_r"], ["ef_u", "ef_v", "ef_r"], ["s1_x", "s1_y", "s1_psi"], ["s2_u", "s2_v", "s2_r"]]
     }
 
     fn rates(&self) -> Vec<BlockRate> {
         let (re, im) = self.filter.poles();
-        let mut v = vec![BlockRate::complex(format!("command filter (ωn = {} rad/s, λ = {})", self.filter.omega_n, self.filter.lambda), re, im)];
+        let mut v = vec![BlockRate::complex(
+            format!("command filter (ωn = {} rad/s, λ = {})", self.filter.omega_n, self.filter.lambda),
+            re,
+            im,
+        )];
         for i in 0..3 {
             // Linearised s2 loop: s2' = −(k3 + k4) s2 − …
-            v.push(BlockRate::real(format!("proposed controller s2 {} loop (k3 + k4)", crate::DOF[i]), -(self.k3[i] + self.k4[i])));
+            v.push(BlockRate::real(
+                format!("proposed controller s2 {} loop (k3 + k4)", crate::DOF[i]),
+                -(self.k3[i] + self.k4[i]),
+            ));
             v.push(BlockRate::real(format!("proposed controller s1 {} loop (k2)", crate::DOF[i]), -self.k2[i]));
         }
         v

@@ -66,7 +66,12 @@ impl Observer for Hgdo {
 
     fn rates(&self) -> Vec<BlockRate> {
         (0..3)
-            .map(|i| BlockRate::real(format!("HGDO {} channel (rate 1/(K·m) = {:.4} 1/s)", crate::DOF[i], self.rate[i]), -self.rate[i]))
+            .map(|i| {
+                BlockRate::real(
+                    format!("HGDO {} channel (rate 1/(K·m) = {:.4} 1/s)", crate::DOF[i], self.rate[i]),
+                    -self.rate[i],
+                )
+            })
             .collect()
     }
 }

@@ -106,7 +106,14 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
         let eta = v3(x, ETA);
         let nu = v3(x, NU);
         let n = &self.plant.nominal;
-        StageCtx { eta, nu, j: Rotation::new(eta.z), cd: n.coriolis(&nu) + n.damping(&nu), reference: &exo.reference, nominal: n }
+        StageCtx {
+            eta,
+            nu,
+            j: Rotation::new(eta.z),
+            cd: n.coriolis(&nu) + n.damping(&nu),
+            reference: &exo.reference,
+            nominal: n,
+        }
     }
 
     #[inline(always)]
@@ -169,6 +176,12 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
         for (k, v) in out.dx.iter().enumerate().take(C::DIM / 3) {
             put(dx, Self::CTRL + 3 * k, v);
         }
-        StageOut { tau, tau_law: out.tau, tau_d: self.plant.total_disturbance(&tau, &exo.tau_do), tau_d_hat, signals: out.signals }
+        StageOut {
+            tau,
+            tau_law: out.tau,
+            tau_d: self.plant.total_disturbance(&tau, &exo.tau_do),
+            tau_d_hat,
+            signals: out.signals,
+        }
     }
 }

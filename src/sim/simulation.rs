@@ -29,7 +29,10 @@ pub enum Status {
     Running,
     Finished,
     /// Stopped at time `t` (s) because of `cause`; results before `t` are kept.
-    Diverged { t: f64, cause: String },
+    Diverged {
+        t: f64,
+        cause: String,
+    },
 }
 
 impl Status {
@@ -195,7 +198,12 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
         const N: [&str; 3] = ["u", "v", "r"];
         for i in 0..3 {
             if eta_e[i].abs() > self.bound {
-                return Some(format!("|{}| = {:.3e} exceeds the divergence bound {}", E[i], eta_e[i].abs(), self.bound));
+                return Some(format!(
+                    "|{}| = {:.3e} exceeds the divergence bound {}",
+                    E[i],
+                    eta_e[i].abs(),
+                    self.bound
+                ));
             }
             if nu[i].abs() > self.bound {
                 return Some(format!("|{}| = {:.3e} exceeds the divergence bound {}", N[i], nu[i].abs(), self.bound));
@@ -289,14 +297,18 @@ pub(crate) fn build_loop(s: &Scenario, l: &LoopConfig, n_steps: u64, record: boo
     use ControllerConfig as C;
     use ObserverConfig as O;
     match (&l.observer, &l.controller) {
-        (O::None {}, C::Traditional(g)) => Box::new(Run::<_, _, 9>::new(s, l, NoObserver, Bsmc::new(g, &nominal), n_steps, record)),
+        (O::None {}, C::Traditional(g)) => {
+            Box::new(Run::<_, _, 9>::new(s, l, NoObserver, Bsmc::new(g, &nominal), n_steps, record))
+        }
         (O::Hgdo(o), C::Traditional(g)) => {
             Box::new(Run::<_, _, 12>::new(s, l, Hgdo::new(o, &nominal), Bsmc::new(g, &nominal), n_steps, record))
         }
         (O::Ftdo(o), C::Traditional(g)) => {
             Box::new(Run::<_, _, 15>::new(s, l, Ftdo::new(o, &nominal), Bsmc::new(g, &nominal), n_steps, record))
         }
-        (O::None {}, C::Proposed(g)) => Box::new(Run::<_, _, 18>::new(s, l, NoObserver, CfBsmc::new(g, &nominal), n_steps, record)),
+        (O::None {}, C::Proposed(g)) => {
+            Box::new(Run::<_, _, 18>::new(s, l, NoObserver, CfBsmc::new(g, &nominal), n_steps, record))
+        }
         (O::Hgdo(o), C::Proposed(g)) => {
             Box::new(Run::<_, _, 21>::new(s, l, Hgdo::new(o, &nominal), CfBsmc::new(g, &nominal), n_steps, record))
         }
