@@ -24,7 +24,7 @@ www/node_modules: www/package.json www/package-lock.json
 	$(NPM_CI)
 	touch www/node_modules
 
-test: test-native test-node
+test: test-native test-node test-browser
 
 test-native:
 	$(CARGO) test
@@ -33,7 +33,10 @@ test-native:
 test-node: wasm-node
 	node --test tests/node/
 
+# Browser tests need the built site, the native CLI (to compare numbers) and Debian's chromium;
+# they fail with a clear message if chromium is missing. `node tests/browser/perf.mjs` by hand.
 test-browser: site
+	$(CARGO) build --release
 	node --test tests/browser/
 
 bench:

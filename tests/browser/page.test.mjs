@@ -1,0 +1,303 @@
+// The playground in headless Chromium, against the built site: panels drawn, numbers equal to
+// the native CLI's, edits re-run, validation shown, exports parse and match, claims as the CLI.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import {
+  NATIVE, PALETTE, canvasInk, currentRun, downloadOf, launch, metricAt, openPage, parseCsv,
+  requirePrerequisites, runNative, shownMetrics, startSite, waitFinished,
+} from './helpers.mjs';
+
+let site, browser, page;
+const CHARTS = ['traj-x', 'traj-y', 'traj-psi', 'traj-xy', 'est-u', 'est-v', 'est-r', 'err-x', 'err-y', 'err-psi', 'tau-u', 'tau-v', 'tau-r'];
+const LOOPS = ['proposed_ftdo', 'proposed_hgdo', 'traditional_bsmc'];
+
+before(async () => {
+  requirePrerequisites();
+  site = await startSite();
+  browser = await launch();
+  page = await openPage(browser.context, site.url);
+  await waitFinished(page);
+});
+
+after(async () => {
+  await browser?.close();
+  await site?.close();
+});
+
+async function exportJson() {
+  const { name, bytes } = await downloadOf(page, '#export-json');
+  assert.equal(name, 'rov-sim_run.json');
+  return JSON.parse(bytes.toString('utf8'));
+}
+
+/** Asserts every metric cell on the page equals the CLI's value for the same config, bit for bit. */
+function assertShownEqualsNative(shown, nativeLoops) {
+  assert.deepEqual(Object.keys(shown).sort(), nativeLoops.map((m) => m.id).sort());
+  let cells = 0;
+  for (const m of nativeLoops) {
+    for (const [key, value] of Object.entries(shown[m.id])) {
+      assert.equal(value, metricAt(m, key), `${m.id} ${key}`);
+      cells++;
+    }
+  }
+  assert.ok(cells >= nativeLoops.length * 38, `only ${cells} metric cells compared`);
+}
+
+async function editField(path, value) {
+  const before = await currentRun(page);
+  const input = page.locator(`[data-path="${path}"]`);
+  // Unfold the section holding the field (gains live in <details>).
+  await input.evaluate((el) => {
+    for (let d = el.closest('details'); d; d = d.parentElement?.closest('details')) d.open = true;
+  });
+  await input.fill(String(value));
+  await input.press('Enter');
+  return before;
+}
+
+test('Case 1 loads without console errors and draws every panel (canvas pixels)', async () => {
+  assert.deepEqual(page.problems, []);
+  // Offline-capable: nothing but the site's own files is fetched (no CDN).
+  const foreign = page.requests.filter((u) => !u.startsWith(site.url) && !u.startsWith('blob:') && !u.startsWith('data:'));
+  assert.deepEqual(foreign, []);
+  assert.ok(page.requests.some((u) => u.endsWith('.wasm')), 'the wasm module was fetched');
+  const ink = await canvasInk(page, '.host canvas, canvas.anim', PALETTE);
+  const names = ink.map((c) => c.name);
+  for (const name of CHARTS) assert.ok(names.includes(name), `chart ${name} missing (have ${names.join(', ')})`);
+  for (const c of ink) {
+    assert.ok(c.width > 100 && c.height > 100, `${c.name} is ${c.width}×${c.height}`);
+    // Lines in the loops' colours, not just axes: at least a few hundred pixels each.
+    assert.ok(c.colored > 300, `${c.name}: only ${c.colored} pixels in a loop colour`);
+  }
+  const legend = await page.textContent('#legend');
+  for (const id of LOOPS) assert.ok(legend.includes(id), `legend lacks ${id}`);
+  // Units on every axis of every time plot.
+  const labels = await page.$$eval('.u-axis .u-label', (els) => els.map((e) => e.textContent));
+  assert.ok(labels.length === 0 || labels.every((l) => /\(.+\)/.test(l)), labels.join(' | '));
+});
+
+test('the metrics shown (and exported) equal the native CLI\'s for the same config, bit for bit', async () => {
+  const exported = await exportJson();
+  assert.equal(exported.preset, 'case1');
+  assert.deepEqual(exported.scenario.loops.map((l) => l.id), LOOPS);
+  const native = runNative(exported.scenario);
+  assert.deepEqual(exported.metrics, native.metrics.loops);
+  assertShownEqualsNative(await shownMetrics(page), native.metrics.loops);
+});
+
+test('CSV export holds every channel of a loop, equal to the CLI\'s CSV; PNG export is a PNG', async () => {
+  const exported = await exportJson();
+  const native = runNative(exported.scenario);
+  for (const id of ['proposed_ftdo', 'traditional_bsmc']) {
+    const { name, bytes } = await downloadOf(page, `button[data-csv="${id}"]`);
+    assert.equal(name, `rov-sim_${id}.csv`);
+    const ours = parseCsv(bytes.toString('utf8'));
+    const theirs = parseCsv(readFileSync(join(native.dir, `${id}.csv`), 'utf8'));
+    assert.deepEqual(ours.header, theirs.header);
+    assert.ok(ours.columns[0].length > 1000);
+    ours.columns.forEach((c, k) => {
+      assert.equal(c.length, theirs.columns[k].length, `${id}.${ours.header[k]} length`);
+      for (let i = 0; i < c.length; i++) {
+        if (!Object.is(c[i], theirs.columns[k][i])) assert.fail(`${id}.${ours.header[k]}[${i}]: ${c[i]} vs ${theirs.columns[k][i]}`);
+      }
+    });
+  }
+  const png = await downloadOf(page, 'button[data-png="err-x"]');
+  assert.equal(png.name, 'rov-sim_err-x.png');
+  assert.deepEqual([...png.bytes.subarray(0, 8)], [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
+  assert.equal(png.bytes.toString('latin1', 12, 16), 'IHDR');
+  const [w, h] = [png.bytes.readUInt32BE(16), png.bytes.readUInt32BE(20)];
+  assert.ok(w > 200 && h > 150, `PNG ${w}×${h}`);
+});
+
+test('the claims table matches the CLI\'s claims check', async () => {
+  await page.waitForSelector('#claims[data-state="ready"]', { timeout: 30_000 });
+  const shown = await page.$$eval('#claims [data-claim]', (els) => els.map((e) => ({
+    n: Number(e.dataset.claim), pass: e.dataset.pass === 'true',
+    values: [...e.querySelectorAll('[data-value]')].map((v) => v.dataset.value),
+  })));
+  const cli = JSON.parse(execFileSync(NATIVE, ['compare', '--case', '1', '--json'], { encoding: 'utf8' }));
+  assert.equal(shown.length, 5);
+  assert.deepEqual(shown.map((c) => c.pass), cli.claims.map((c) => c.pass));
+  shown.forEach((c, k) => {
+    const values = cli.claims[k].checks.flatMap((ch) => ch.figures.map((f) => (f.value === null ? 'null' : String(f.value))));
+    assert.deepEqual(c.values, values, `claim ${c.n} figures`);
+  });
+});
+
+test('changing a gain re-runs, changes the metrics, and they still equal the CLI\'s', async () => {
+  const old = await shownMetrics(page);
+  const before = await editField('loops[0].controller.k2[0]', 4);
+  await waitFinished(page, before);
+  const now = await shownMetrics(page);
+  assert.notEqual(now.proposed_ftdo['max_abs_error_ss[0]'], old.proposed_ftdo['max_abs_error_ss[0]']);
+  assert.notEqual(now.proposed_ftdo['itae[0]'], old.proposed_ftdo['itae[0]']);
+  assert.deepEqual(now.traditional_bsmc, old.traditional_bsmc, 'the other loops are unchanged');
+  let exported = await exportJson();
+  // Equal gains start linked ("same for all DOF", as the paper's k2 = 3I).
+  assert.deepEqual(exported.scenario.loops[0].controller.k2, [4, 4, 4]);
+  assertShownEqualsNative(now, runNative(exported.scenario).metrics.loops);
+  // Unlinked, one DOF alone changes.
+  const link = page.locator('.vec[data-path="loops[0].controller.k2"] button.link');
+  assert.equal(await link.getAttribute('aria-pressed'), 'true');
+  await link.click();
+  assert.equal(await link.getAttribute('aria-pressed'), 'false');
+  await waitFinished(page, await editField('loops[0].controller.k2[1]', 3.5));
+  exported = await exportJson();
+  assert.deepEqual(exported.scenario.loops[0].controller.k2, [4, 3.5, 4]);
+  assertShownEqualsNative(await shownMetrics(page), runNative(exported.scenario).metrics.loops);
+  // The link in the address bar now carries the change.
+  assert.match(page.url(), /#p=case1&c=[A-Za-z0-9_-]+/);
+});
+
+test('eq 26 is re-evaluated as gains change and a violated condition is flagged', async () => {
+  const row = '#stability tr[data-loop="proposed_ftdo"]';
+  assert.equal(await page.getAttribute(row, 'data-holds'), 'true');
+  const before = await editField('loops[0].controller.k3[1]', 0.5);
+  await waitFinished(page, before);
+  assert.equal(await page.getAttribute(row, 'data-holds'), 'false');
+  // The core's own number: λmin(k3) − 1 = 0.5 − 1.
+  assert.equal(await page.getAttribute(`${row} td[data-key="k3_term"]`, 'data-value'), '-0.5');
+  assert.match(await page.textContent(row), /violated/);
+  await waitFinished(page, await editField('loops[0].controller.k3[1]', 3));
+  assert.equal(await page.getAttribute(row, 'data-holds'), 'true');
+});
+
+test('a bad value shows the core\'s message beside its field; fixing it runs again', async () => {
+  await editField('loops[0].observer.beta1', 1.5);
+  await page.waitForSelector('#status[data-state="invalid"]');
+  const msg = await page.textContent('[data-msg-for="loops[0].observer.beta1"]');
+  assert.match(msg, /must be in \(0\.5, 1\), got 1\.5/);
+  assert.equal(await page.getAttribute('[data-path="loops[0].observer.beta1"]', 'aria-invalid'), 'true');
+  // Text that is not a number reaches the core as text, and its message is shown too.
+  await editField('integrator.dt', 'abc');
+  await page.waitForFunction(() => /invalid type: string "abc"/.test(document.querySelector('[data-msg-for="integrator.dt"]')?.textContent ?? ''));
+  await editField('integrator.dt', 0.001);
+  const before = await editField('loops[0].observer.beta1', 0.7);
+  await waitFinished(page, before);
+  assert.equal(await page.textContent('[data-msg-for="loops[0].observer.beta1"]'), '');
+  // A step above the HGDO's RK4 limit is a warning, shown beside dt, and the run goes on.
+  await waitFinished(page, await editField('integrator.dt', 0.003));
+  assert.match(await page.textContent('[data-msg-for="integrator.dt"]'), /warning: .*HGDO yaw channel/);
+  await waitFinished(page, await editField('integrator.dt', 0.001));
+});
+
+test('a new edit cancels the run in flight; the last edit wins', async () => {
+  const before = await editField('integrator.t_end', 400);
+  await page.waitForFunction(() => document.getElementById('status').dataset.state === 'running');
+  // Long runs show their progress.
+  await page.waitForFunction(() => document.getElementById('progress').value > 0.05 && /t = \d/.test(document.getElementById('status-text').textContent));
+  await editField('integrator.t_end', 20);
+  const run = await waitFinished(page, before);
+  const exported = await exportJson();
+  assert.equal(exported.scenario.integrator.t_end, 20);
+  assert.equal(exported.metrics[0].t_end, 20);
+  assert.ok(run >= before + 2);
+  await waitFinished(page, await editField('integrator.t_end', 100));
+});
+
+test('loops: any observer with any controller; switched-off loops do not run', async () => {
+  const before = await currentRun(page);
+  await page.selectOption('.add-loop select[aria-label="observer of the new loop"]', 'ftdo');
+  await page.selectOption('.add-loop select[aria-label="controller of the new loop"]', 'traditional');
+  await page.click('.add-loop button');
+  await waitFinished(page, before);
+  let shown = await shownMetrics(page);
+  assert.deepEqual(Object.keys(shown), [...LOOPS, 'traditional_ftdo']);
+  const exported = await exportJson();
+  assertShownEqualsNative(shown, runNative(exported.scenario).metrics.loops);
+  // Switch loop 2 off, then remove the new loop.
+  const b2 = await currentRun(page);
+  await page.uncheck('[data-path="#run-1"]');
+  await waitFinished(page, b2);
+  shown = await shownMetrics(page);
+  assert.deepEqual(Object.keys(shown), ['proposed_ftdo', 'traditional_bsmc', 'traditional_ftdo']);
+  assert.match(page.url(), /off=1/);
+  const b3 = await currentRun(page);
+  await page.check('[data-path="#run-1"]');
+  await waitFinished(page, b3);
+  const b4 = await currentRun(page);
+  await page.click('button[aria-label="remove loop traditional_ftdo"]');
+  await waitFinished(page, b4);
+  assert.deepEqual(Object.keys(await shownMetrics(page)), LOOPS);
+});
+
+test('the compensation reading is a visible choice and changes the proposed loops', async () => {
+  const old = await shownMetrics(page);
+  const before = await currentRun(page);
+  await page.check('[data-path="#reading-active"]');
+  await waitFinished(page, before);
+  const now = await shownMetrics(page);
+  assert.match(await page.textContent('#metrics'), /active/);
+  assert.notEqual(now.proposed_ftdo['iae[0]'], old.proposed_ftdo['iae[0]']);
+  assert.deepEqual(now.traditional_bsmc, old.traditional_bsmc);
+  const exported = await exportJson();
+  assert.equal(exported.scenario.loops[0].controller.compensation, 'active');
+  assertShownEqualsNative(now, runNative(exported.scenario).metrics.loops);
+  await page.waitForSelector('#claims[data-key="1:active"][data-state="ready"]', { timeout: 30_000 });
+  const b2 = await currentRun(page);
+  await page.check('[data-path="#reading-literal"]');
+  await waitFinished(page, b2);
+});
+
+test('animation: play advances, the scrubber moves the plot cursors', async () => {
+  const scrub = page.locator('#panel-animation input[type="range"]');
+  const cursorLeft = () => page.$eval('[data-chart="err-x"] .u-cursor-x', (el) => el.style.transform || el.style.left);
+  await scrub.evaluate((el) => { el.value = '100'; el.dispatchEvent(new Event('input', { bubbles: true })); });
+  const a = await cursorLeft();
+  assert.match(await page.textContent('#panel-animation output'), /t = 1 s/);
+  await scrub.evaluate((el) => { el.value = '6000'; el.dispatchEvent(new Event('input', { bubbles: true })); });
+  const b = await cursorLeft();
+  assert.notEqual(a, b);
+  assert.match(await page.textContent('#panel-animation output'), /t = 60 s/);
+  const play = page.locator('#panel-animation button', { hasText: 'Play' });
+  await play.click();
+  await page.waitForFunction(() => Number(document.querySelector('#panel-animation input[type="range"]').value) > 6050);
+  await page.click('#panel-animation button[aria-pressed="true"]');
+  assert.equal(await page.getAttribute('#panel-animation button', 'aria-pressed'), 'false');
+  const ink = await canvasInk(page, 'canvas.anim', PALETTE);
+  assert.ok(ink[0].colored > 300);
+});
+
+test('zoom is shared: dragging across one time plot zooms them all; double-click zooms out', async () => {
+  const range = (name) => page.getAttribute(`[data-chart="${name}"]`, 'data-x-range');
+  const over = page.locator('[data-chart="err-x"] .u-over');
+  await over.scrollIntoViewIfNeeded();
+  const box = await over.boundingBox();
+  await page.mouse.move(box.x + box.width * 0.3, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * 0.45, box.y + box.height / 2, { steps: 4 });
+  await page.mouse.move(box.x + box.width * 0.6, box.y + box.height / 2, { steps: 4 });
+  await page.mouse.up();
+  const [min, max] = (await range('err-x')).split(',').map(Number);
+  assert.ok(min > 20 && max < 70 && max - min > 20, `zoomed to ${min}…${max} s`);
+  for (const other of ['traj-x', 'est-v', 'tau-r']) assert.equal(await range(other), `${min},${max}`, other);
+  await over.dblclick();
+  for (const name of ['err-x', 'tau-r']) {
+    const [a, b] = (await range(name)).split(',').map(Number);
+    assert.ok(a <= 0 && b >= 100, `${name} back to ${a}…${b}`);
+  }
+});
+
+test('keyboard and screen readers: every control has a name, tabs work with arrow keys', async () => {
+  const unnamed = await page.$$eval('#controls input, #controls select, #controls button, #results input, #results button, #results select', (els) =>
+    els.filter((el) => {
+      if (el.type === 'hidden') return false;
+      const named = (el.labels && el.labels.length > 0) || el.getAttribute('aria-label') || el.getAttribute('aria-labelledby') || (el.tagName === 'BUTTON' && el.textContent.trim());
+      return !named;
+    }).map((el) => el.outerHTML.slice(0, 120)));
+  assert.deepEqual(unnamed, []);
+  const charts = await page.$$eval('.host[role="img"]', (els) => els.map((e) => e.getAttribute('aria-label')));
+  assert.ok(charts.length >= 13 && charts.every((l) => l && l.length > 20));
+  await page.focus('#tab-play');
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.getAttribute('#tab-robust', 'aria-selected'), 'true');
+  assert.equal(await page.isVisible('#view-robust'), true);
+  assert.equal(await page.isVisible('#view-play'), false);
+  await page.keyboard.press('ArrowLeft');
+  assert.equal(await page.isVisible('#view-play'), true);
+  assert.deepEqual(page.problems, []);
+});

@@ -1,0 +1,153 @@
+// Share links: `#p=<preset>&c=<base64url JSON>&off=<loop indices>&log=1&loge=1&embed=<panels>`.
+// `c` is a compact diff of the config from its preset: a list of [path, value] pairs. Objects
+// and same-length arrays are diffed member by member; anything else (a changed `type`, a loop
+// added) is replaced whole. JSON keeps every double exact, so the link reproduces the numbers.
+// Everything read here is untrusted: parsed strictly, size-limited, never inserted as HTML.
+import { deepEqual, formatPath, isPlainObject, parsePath, setPath, clone, type Segment } from './paths';
+
+export type Patch = [string, unknown][];
+
+export const PANELS = ['trajectory', 'estimation', 'tracking', 'inputs', 'animation', 'metrics', 'claims', 'stability'] as const;
+export type Panel = (typeof PANELS)[number];
+
+export interface LinkState {
+  preset: string;
+  patch: Patch;
+  /** Indices of loops kept in the config but not run. */
+  off: number[];
+  log: boolean;
+  /** Log scale on the estimation-error plots. */
+  logEst: boolean;
+  embed: Panel[] | null;
+}
+
+const MAX_HASH = 16384;
+
+export function diff(base: unknown, target: unknown, at: Segment[] = [], out: Patch = []): Patch {
+  if (deepEqual(base, target)) return out;
+  const sameShapeObjects = isPlainObject(base) && isPlainObject(target)
+    && (base as { type?: unknown }).type === (target as { type?: unknown }).type
+    && Object.keys(base).length === Object.keys(target).length
+    && Object.keys(base).every((k) => Object.hasOwn(target, k));
+  if (at.length > 0 && !sameShapeObjects && !(Array.isArray(base) && Array.isArray(target) && base.length === target.length)) {
+    out.push([formatPath(at), target]);
+  } else if (Array.isArray(base) && Array.isArray(target)) {
+    target.forEach((v, i) => diff(base[i], v, [...at, i], out));
+  } else if (sameShapeObjects) {
+    for (const k of Object.keys(target as object)) diff((base as Record<string, unknown>)[k], (target as Record<string, unknown>)[k], [...at, k], out);
+  } else {
+    throw new Error('the config is not an object');
+  }
+  return out;
+}
+
+/** Applies a patch to a copy of `base`; throws with a readable reason on any bad entry. */
+export function applyPatch<T>(base: T, patch: unknown): T {
+  if (!Array.isArray(patch)) throw new Error('the configuration part is not a list of changes');
+  if (patch.length > 500) throw new Error('too many changes');
+  const out = clone(base);
+  for (const entry of patch) {
+    if (!Array.isArray(entry) || entry.length !== 2 || typeof entry[0] !== 'string') {
+      throw new Error('a change is not a [path, value] pair');
+    }
+    setPath(out, parsePath(entry[0]), sanitize(entry[1], 0));
+  }
+  return out;
+}
+
+// JSON values only, rebuilt as plain objects (drops nothing JSON.parse could make, but makes
+// the depth bound and the prototype-key refusal explicit).
+function sanitize(v: unknown, depth: number): unknown {
+  if (depth > 12) throw new Error('a value is nested too deeply');
+  if (v === null || typeof v === 'number' || typeof v === 'string' || typeof v === 'boolean') return v;
+  if (Array.isArray(v)) return v.map((x) => sanitize(x, depth + 1));
+  if (isPlainObject(v)) {
+    const o: Record<string, unknown> = {};
+    for (const [k, x] of Object.entries(v)) {
+      if (k === '__proto__' || k === 'constructor' || k === 'prototype') throw new Error(`refused key "${k}"`);
+      o[k] = sanitize(x, depth + 1);
+    }
+    return o;
+  }
+  throw new Error('a value is not JSON');
+}
+
+export function b64urlEncode(text: string): string {
+  const bytes = new TextEncoder().encode(text);
+  let bin = '';
+  for (const b of bytes) bin += String.fromCharCode(b);
+  return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+}
+
+export function b64urlDecode(s: string): string {
+  if (!/^[A-Za-z0-9_-]*$/.test(s)) throw new Error('the configuration part is not base64url');
+  const pad = s.length % 4 === 2 ? '==' : s.length % 4 === 3 ? '=' : s.length % 4 === 1 ? null : '';
+  if (pad === null) throw new Error('the configuration part has a bad length');
+  const bin = atob(s.replace(/-/g, '+').replace(/_/g, '/') + pad);
+  const bytes = Uint8Array.from(bin, (c) => c.charCodeAt(0));
+  return new TextDecoder('utf-8', { fatal: true }).decode(bytes);
+}
+
+export function encodeLink(s: LinkState): string {
+  // Built by hand so commas stay readable (`embed=trajectory,tracking`); every part is from a
+  // fixed alphabet (preset names, base64url, digits, panel names) except the preset, encoded.
+  const parts = [`p=${encodeURIComponent(s.preset)}`];
+  if (s.patch.length > 0) parts.push(`c=${b64urlEncode(JSON.stringify(s.patch))}`);
+  if (s.off.length > 0) parts.push(`off=${s.off.join(',')}`);
+  if (s.log) parts.push('log=1');
+  if (s.logEst) parts.push('loge=1');
+  if (s.embed) parts.push(`embed=${s.embed.join(',')}`);
+  return parts.join('&');
+}
+
+/**
+ * Reads a location hash. Returns the state and the problems found; on a problem the caller
+ * shows it and falls back to the preset. Unknown presets are reported here; a patch that
+ * does not validate is reported by the core later.
+ */
+export function decodeLink(hash: string, presets: string[], fallback: string): { state: LinkState; problems: string[] } {
+  const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null };
+  const problems: string[] = [];
+  const raw = hash.startsWith('#') ? hash.slice(1) : hash;
+  if (raw === '') return { state, problems };
+  if (raw.length > MAX_HASH) {
+    problems.push(`the link is too long (${raw.length} characters; at most ${MAX_HASH})`);
+    return { state, problems };
+  }
+  const q = new URLSearchParams(raw);
+  for (const key of q.keys()) {
+    if (!['p', 'c', 'off', 'log', 'loge', 'embed'].includes(key)) problems.push(`unknown link parameter "${key.slice(0, 40)}" ignored`);
+  }
+  const p = q.get('p');
+  if (p !== null) {
+    if (presets.includes(p)) state.preset = p;
+    else problems.push(`unknown preset "${p.slice(0, 40)}"`);
+  }
+  const c = q.get('c');
+  if (c !== null && problems.length === 0) {
+    try {
+      const patch: unknown = JSON.parse(b64urlDecode(c));
+      if (!Array.isArray(patch)) throw new Error('the configuration part is not a list of changes');
+      state.patch = patch as Patch;
+    } catch (e) {
+      problems.push(`the configuration in the link could not be read (${e instanceof Error ? e.message : String(e)})`);
+    }
+  }
+  const off = q.get('off');
+  if (off !== null && off !== '') {
+    const parts = off.split(',');
+    if (parts.every((x) => /^\d$/.test(x))) state.off = [...new Set(parts.map(Number))];
+    else problems.push('the list of loops switched off ("off") is malformed');
+  }
+  state.log = q.get('log') === '1';
+  state.logEst = q.get('loge') === '1';
+  const embed = q.get('embed');
+  if (embed !== null) {
+    const names = embed.split(',').filter((x) => x !== '');
+    const bad = names.filter((n) => !(PANELS as readonly string[]).includes(n));
+    if (bad.length > 0) problems.push(`unknown embed panel(s): ${bad.map((b) => b.slice(0, 20)).join(', ')}; known: ${PANELS.join(', ')}`);
+    const good = names.filter((n): n is Panel => (PANELS as readonly string[]).includes(n));
+    state.embed = good.length > 0 ? good : [...PANELS.slice(0, 4)];
+  }
+  return { state, problems };
+}

@@ -1,0 +1,159 @@
+// The three tables: per-loop metrics, the paper's five claims, eq 26's stability conditions.
+// Every number is the core's; each numeric cell carries its exact value in data-value.
+import type { ClaimsReport, LoopMetrics, StabilityConditions } from '../pkg/rov_sim.js';
+import type { StabilityEntry } from './protocol';
+import { append, clear, h, lineSample } from './dom';
+import { exact, fmt, type LoopStyle } from './format';
+import { getPath } from './paths';
+
+interface Row { label: string; unit: string; key: string; dofs?: boolean; text?: boolean }
+
+const DOF_TRACK = ['x', 'y', 'ψ'];
+const DOF_FORCE = ['surge', 'sway', 'yaw'];
+
+// Rows of the metrics table; `key` is the LoopMetrics path (with [i] per DOF).
+const ROWS: { group: string; rows: Row[] }[] = [
+  { group: 'loop', rows: [
+    { label: 'observer', unit: '', key: 'observer', text: true },
+    { label: 'controller', unit: '', key: 'controller', text: true },
+    { label: 'compensation (SPEC 7.4)', unit: '', key: 'compensation', text: true },
+    { label: 'status', unit: '', key: 'status', text: true },
+  ] },
+  { group: 'tracking', rows: [
+    { label: 'max |e|, steady state', unit: 'm, m, rad', key: 'max_abs_error_ss', dofs: true },
+    { label: 'settling time (band)', unit: 's', key: 'settle_time', dofs: true },
+    { label: 'IAE ∫|e|dt', unit: 'm·s, m·s, rad·s', key: 'iae', dofs: true },
+    { label: 'ISE ∫e²dt', unit: 'm²·s, m²·s, rad²·s', key: 'ise', dofs: true },
+    { label: 'ITAE ∫t|e|dt', unit: 'm·s², m·s², rad·s²', key: 'itae', dofs: true },
+  ] },
+  { group: 'estimation', rows: [
+    { label: 'max |τ_d − τ̂_d|, steady state', unit: 'N, N, N·m', key: 'estimation.max_ss', dofs: true },
+    { label: 'RMS |τ_d − τ̂_d|, steady state', unit: 'N, N, N·m', key: 'estimation.rms_ss', dofs: true },
+    { label: 'estimate settling time', unit: 's', key: 'estimation.settle_time', dofs: true },
+  ] },
+  { group: 'control', rows: [
+    { label: '∫‖τ‖² dt', unit: 'N²·s', key: 'control_energy' },
+    { label: 'total variation of τ, steady state', unit: 'N, N, N·m', key: 'tau_total_variation_ss', dofs: true },
+    { label: 'RMS τ, steady state', unit: 'N, N, N·m', key: 'tau_rms_ss', dofs: true },
+    { label: 'range of τ, steady state', unit: 'N, N, N·m', key: 'tau_range_ss', dofs: true },
+    { label: 'eq 26 κ1 (> 0 holds)', unit: '1/s', key: 'stability.kappa1' },
+  ] },
+  { group: 'run', rows: [
+    { label: 'steps', unit: '', key: 'steps' },
+    { label: 'time reached', unit: 's', key: 't_end' },
+    { label: 'steady-state window start', unit: 's', key: 'window[0]' },
+  ] },
+];
+
+const unitOf = (row: Row, k: number): string => {
+  const parts = row.unit.split(', ');
+  return parts.length === 3 ? parts[k] : row.unit;
+};
+
+function numCell(v: unknown, unit: string, loop: string, key: string): HTMLTableCellElement {
+  const n = typeof v === 'number' ? v : null;
+  const td = h('td', { 'data-loop': loop, 'data-key': key, 'data-value': exact(n), title: n === null ? 'not applicable or never reached' : `${String(n)} ${unit}`.trim() });
+  append(td, fmt(n), n !== null && unit ? h('span', { class: 'unit' }, ` ${unit}`) : null);
+  return td;
+}
+
+function statusText(m: LoopMetrics): string {
+  const s = m.status as { state: string; t?: number; cause?: string };
+  return s.state === 'diverged' ? `diverged at t = ${fmt(s.t)} s: ${s.cause ?? ''}` : s.state;
+}
+
+export function renderMetrics(root: HTMLElement, metrics: LoopMetrics[], styles: Map<string, LoopStyle>): void {
+  clear(root);
+  const head = h('tr', {}, h('th', { scope: 'col' }, 'metric'), h('th', { scope: 'col' }, 'DOF'),
+    ...metrics.map((m) => {
+      const st = styles.get(m.id);
+      return h('th', { scope: 'col' }, st ? lineSample(st.color, st.dash, 3) : null, ' ', h('code', {}, m.id));
+    }));
+  const table = h('table', { class: 'metrics', 'data-table': 'metrics' },
+    h('caption', {}, 'Metrics of each loop (the core\'s LoopMetrics; hover a cell for the full-precision value)'),
+    h('thead', {}, head));
+  for (const g of ROWS) {
+    const body = h('tbody', {}, h('tr', { class: 'group' }, h('th', { scope: 'rowgroup', colspan: metrics.length + 2 }, g.group)));
+    for (const row of g.rows) {
+      if (row.dofs) {
+        const names = row.key.startsWith('estimation') || row.key.startsWith('tau') ? DOF_FORCE : DOF_TRACK;
+        for (let k = 0; k < 3; k++) {
+          const tr = h('tr', {},
+            k === 0 ? h('th', { scope: 'rowgroup', rowspan: 3 }, row.label) : null,
+            h('th', { scope: 'row' }, names[k]));
+          for (const m of metrics) tr.append(numCell(getPath(m, `${row.key}[${k}]`), unitOf(row, k), m.id, `${row.key}[${k}]`));
+          body.append(tr);
+        }
+      } else {
+        const tr = h('tr', {}, h('th', { scope: 'row', colspan: 2 }, row.label, row.unit ? h('span', { class: 'unit' }, ` (${row.unit})`) : null));
+        for (const m of metrics) {
+          if (row.text) {
+            const v = row.key === 'status' ? statusText(m) : getPath(m, row.key);
+            tr.append(h('td', { 'data-loop': m.id, 'data-key': row.key, class: m.status.state === 'diverged' && row.key === 'status' ? 'fail' : null }, v === null || v === undefined ? '—' : String(v)));
+          } else tr.append(numCell(getPath(m, row.key), row.unit, m.id, row.key));
+        }
+        body.append(tr);
+      }
+    }
+    table.append(body);
+  }
+  root.append(h('div', { class: 'table-scroll', tabindex: 0, role: 'region', 'aria-label': 'metrics table, scrollable' }, table));
+}
+
+export function renderStability(root: HTMLElement, loops: { id: string; entry: StabilityEntry }[]): void {
+  clear(root);
+  const rows = loops.filter((l) => l.entry !== null);
+  if (rows.length === 0) {
+    root.append(h('p', {}, 'No loop uses the proposed controller, so eq 26 does not apply.'));
+    return;
+  }
+  const table = h('table', { class: 'stability', 'data-table': 'stability' },
+    h('caption', {}, 'Eq 26: sufficient conditions of the proposed controller for the current gains; each term must be > 0, κ1 is their minimum (eq 27 rate)'),
+    h('thead', {}, h('tr', {}, ...['loop', 'λmin(k2) − 1', 'λmin(ρ2 − ¼ρ1ᵀρ1 − ½I)', 'λmin(k3) − 1', 'κ1 (1/s)', 'holds'].map((t) => h('th', { scope: 'col' }, t)))));
+  const body = h('tbody');
+  for (const l of rows) {
+    const e = l.entry as StabilityConditions | { error: string };
+    if ('error' in e) {
+      body.append(h('tr', { 'data-loop': l.id, class: 'fail' }, h('th', { scope: 'row' }, h('code', {}, l.id)), h('td', { colspan: 5 }, `cannot evaluate: ${e.error}`)));
+      continue;
+    }
+    const term = (v: number, key: string) => {
+      const td = numCell(v, key === 'kappa1' ? '1/s' : '', l.id, key);
+      if (!(v > 0)) td.classList.add('fail');
+      return td;
+    };
+    body.append(h('tr', { 'data-loop': l.id, 'data-holds': String(e.holds), class: e.holds ? null : 'fail' },
+      h('th', { scope: 'row' }, h('code', {}, l.id)),
+      term(e.k2_term, 'k2_term'), term(e.rho_term, 'rho_term'), term(e.k3_term, 'k3_term'), term(e.kappa1, 'kappa1'),
+      h('td', { class: e.holds ? 'pass' : 'fail' }, e.holds ? '✓ holds' : '✗ violated: κ1 ≤ 0, eq 26 gives no guarantee')));
+  }
+  table.append(body);
+  root.append(h('div', { class: 'table-scroll' }, table));
+}
+
+export function renderClaims(root: HTMLElement, report: ClaimsReport | null, note: string): void {
+  clear(root);
+  root.append(h('p', { class: 'hint' }, note));
+  if (!report) {
+    root.append(h('p', { class: 'pending' }, 'Checking the claims (runs both paper cases in the worker)…'));
+    return;
+  }
+  const list = h('ol', { class: 'claims', 'data-table': 'claims' });
+  for (const c of report.claims) {
+    const checks = h('ul', { class: 'checks' });
+    for (const ch of c.checks) {
+      const verdict = ch.pass === null || ch.pass === undefined ? 'n/a' : ch.pass ? 'pass' : 'fail';
+      const figs = h('ul', { class: 'figures' });
+      for (const f of ch.figures) {
+        figs.append(h('li', {}, `${f.label} = `, h('span', { 'data-value': exact(f.value ?? null) }, fmt(f.value ?? null)), f.unit ? ` ${f.unit}` : ''));
+      }
+      checks.append(h('li', { class: verdict },
+        h('span', { class: `badge ${verdict}` }, verdict === 'pass' ? '✓ pass' : verdict === 'fail' ? '✗ fail' : 'n/a'),
+        ` ${ch.description} — `, h('em', {}, ch.criterion), figs));
+    }
+    list.append(h('li', { 'data-claim': c.number, 'data-pass': String(c.pass), class: c.pass ? 'pass' : 'fail' },
+      h('p', {}, h('span', { class: `badge ${c.pass ? 'pass' : 'fail'}` }, c.pass ? '✓ HOLDS' : '✗ FAILS'), ` Claim ${c.number}: ${c.statement}`),
+      h('details', {}, h('summary', {}, `${c.checks.length} checks, with our numbers`), checks)));
+  }
+  root.append(list);
+}
