@@ -48,6 +48,8 @@ pub const TRADITIONAL_LOOP: &str = "traditional_bsmc";
 /// One number behind a check.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+// Results cross to JS as JSON-compatible values: absent is `null`, so type it so.
+#[cfg_attr(feature = "wasm", tsify(missing_as_null))]
 pub struct Figure {
     pub label: String,
     /// Null where the quantity does not exist (e.g. a band never entered).
@@ -58,6 +60,8 @@ pub struct Figure {
 /// One checkable part of a claim.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+// Results cross to JS as JSON-compatible values: absent is `null`, so type it so.
+#[cfg_attr(feature = "wasm", tsify(missing_as_null))]
 pub struct Check {
     pub description: String,
     pub criterion: String,

@@ -77,6 +77,8 @@ pub struct InitialState {
 /// Integration settings (SPEC 7.6, 7.9).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+// Results cross to JS as JSON-compatible values: absent is `null`, so type it so.
+#[cfg_attr(feature = "wasm", tsify(missing_as_null))]
 #[serde(deny_unknown_fields)]
 pub struct IntegratorConfig {
     #[serde(default)]

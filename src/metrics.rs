@@ -32,6 +32,8 @@ impl Default for MetricsConfig {
 /// Estimation metrics, for loops with an observer.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+// Results cross to JS as JSON-compatible values: absent is `null`, so type it so.
+#[cfg_attr(feature = "wasm", tsify(missing_as_null))]
 pub struct EstimationMetrics {
     /// RMS of `τ_d − τ̂_d` in the steady-state window, per DOF (N, N, N·m).
     pub rms_ss: Option<[f64; 3]>,
@@ -45,6 +47,8 @@ pub struct EstimationMetrics {
 /// The metrics of one loop's run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+// Results cross to JS as JSON-compatible values: absent is `null`, so type it so.
+#[cfg_attr(feature = "wasm", tsify(missing_as_null))]
 pub struct LoopMetrics {
     pub id: String,
     /// Observer label: none, FTDO or HGDO.

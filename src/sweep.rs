@@ -23,6 +23,8 @@ pub const MAX_POINTS: usize = 1_000_000;
 /// What to sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+// Results cross to JS as JSON-compatible values: absent is `null`, so type it so.
+#[cfg_attr(feature = "wasm", tsify(missing_as_null))]
 #[serde(deny_unknown_fields)]
 pub struct SweepSpec {
     /// The scenario every grid point starts from.
@@ -166,6 +168,8 @@ fn group_values(group: &str, m: &LoopMetrics) -> Vec<Option<f64>> {
 /// One result row: a loop at a grid point.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
+// Results cross to JS as JSON-compatible values: absent is `null`, so type it so.
+#[cfg_attr(feature = "wasm", tsify(missing_as_null))]
 pub struct SweepRow {
     /// Grid point index (row-major: the first axis varies slowest).
     pub index: usize,
