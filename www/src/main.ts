@@ -1,4 +1,5 @@
 // Wiring: link → state → form; edits → worker run → plots, tables, animation; state → link.
+// The Robustness tab maps the current configuration over one or two parameters (robustness.ts).
 import './style.css';
 import type { Compensation, Scenario } from '../pkg/rov_sim.js';
 import { Animation } from './animation';
@@ -10,7 +11,9 @@ import { clone } from './paths';
 import { Plots, type PlotLoop } from './plots';
 import type { RunResult, StabilityEntry } from './protocol';
 import { Runner } from './runner';
-import { applyPatch, decodeLink, diff, encodeLink, PANELS, type Panel } from './share';
+import { DEFAULT_MAP, type MapSettings } from './map-settings';
+import { Robustness, type Base } from './robustness';
+import { applyPatch, decodeLink, diff, encodeLink, PANELS, type Panel, type View } from './share';
 import { renderClaims, renderMetrics, renderStability } from './tables';
 
 const DEBOUNCE_MS = 250;
@@ -31,6 +34,9 @@ let writtenHash = '';
 let debounce = 0;
 let editStarted: number | null = null; // first edit since the last run was asked for
 let runAskedAt = 0;
+let robust: Robustness | null = null;
+let linkMap: MapSettings | null = null; // map settings of the link, until the view exists
+let view: View | 'play' = 'play';
 
 const statusEl = byId('status');
 const statusText = byId('status-text');
@@ -60,8 +66,10 @@ function presetState(name: string): AppState {
 
 /** Reads the location hash; anything wrong is shown and the preset is used instead. */
 function loadFromHash(): void {
-  const { state: link, problems } = decodeLink(location.hash, Object.keys(presets), DEFAULT_PRESET);
+  const { state: link, problems, mapProblem } = decodeLink(location.hash, Object.keys(presets), DEFAULT_PRESET);
   embed = link.embed;
+  linkMap = link.map;
+  view = link.view ?? 'play';
   let next = presetState(link.preset);
   next.log = link.log;
   next.logEst = link.logEst;
@@ -78,9 +86,11 @@ function loadFromHash(): void {
     }
   }
   const all = [...problems.filter((p) => !fatal.includes(p)), ...fatal];
-  if (all.length > 0) {
-    showAlert([...all.map((p) => `${p[0].toUpperCase()}${p.slice(1)}.`), fatal.length ? `Showing the preset “${PRESET_LABELS[next.preset] ?? next.preset}” instead.` : '']);
-  } else alertEl.hidden = true;
+  const lines = all.map((p) => `${p[0].toUpperCase()}${p.slice(1)}.`);
+  if (fatal.length) lines.push(`Showing the preset “${PRESET_LABELS[next.preset] ?? next.preset}” instead.`);
+  if (mapProblem) lines.push(`${mapProblem[0].toUpperCase()}${mapProblem.slice(1)}; showing the default map settings instead.`);
+  if (lines.length > 0) showAlert(lines);
+  else alertEl.hidden = true;
   state = next;
   fromLink = fatal.length === 0 && (link.patch.length > 0 || link.off.length > 0);
 }
@@ -92,7 +102,12 @@ function linkHash(forEmbed: Panel[] | null = embed): string {
   } catch {
     patch = [];
   }
-  return '#' + encodeLink({ preset: state.preset, patch, off: [...state.off].sort(), log: state.log, logEst: state.logEst, embed: forEmbed });
+  // The map and the tab belong to the full page, not to embeds.
+  const full = forEmbed === null;
+  return '#' + encodeLink({
+    preset: state.preset, patch, off: [...state.off].sort(), log: state.log, logEst: state.logEst, embed: forEmbed,
+    map: full ? robust?.settings ?? linkMap : null, view: full && view !== 'play' ? view : null,
+  });
 }
 
 function writeHash(): void {
@@ -123,6 +138,7 @@ function runConfig(): { config: Scenario; index: number[] } {
 function requestRun(force = false): void {
   clearTimeout(debounce);
   writeHash();
+  robust?.baseChanged();
   const { config, index } = runConfig();
   const json = JSON.stringify(config);
   if (!force && json === lastRunJson) {
@@ -291,6 +307,38 @@ function boot(): void {
   controls.render();
   syncToggles();
   if (!embed && matchMedia('(max-width: 1099px)').matches) byId<HTMLDetailsElement>('controls-details').open = false;
+  if (!embed) {
+    robust = new Robustness({ base: baseInfo, open: openScenario, changed: writeHash });
+    robust.setSettings(linkMap ?? DEFAULT_MAP);
+    selectTab(view);
+  }
+  requestRun(true);
+}
+
+/** The Robustness view's base: the Playground's configuration as it is now. */
+function baseInfo(): Base {
+  let edits = 0;
+  try {
+    edits = diff(presets[state.preset], state.config).length;
+  } catch {
+    edits = 0;
+  }
+  const c = state.config;
+  return {
+    config: clone(c),
+    running: c.loops.filter((_, i) => !state.off.has(i)).map((l) => l.id),
+    description: `the Playground’s configuration — preset “${PRESET_LABELS[state.preset] ?? state.preset}”${edits ? ` with ${edits} change(s)` : ', unchanged'}; runs of ${c.integrator.t_end} s at dt = ${c.integrator.dt} s`,
+  };
+}
+
+/** A map cell's scenario (the core's, only the map's loops) becomes the Playground's configuration. */
+function openScenario(s: Scenario): void {
+  state.config = s;
+  state.off = new Set();
+  fromLink = false;
+  controls.render();
+  selectTab('play');
+  byId('results').focus({ preventScroll: true });
   requestRun(true);
 }
 
@@ -306,6 +354,8 @@ function reloadFromHash(): void {
   controls = new Controls(byId('controls'), state, presets, onEdit);
   controls.render();
   syncToggles();
+  robust?.setSettings(linkMap ?? DEFAULT_MAP);
+  if (robust) selectTab(view);
   requestRun(true);
 }
 
@@ -388,28 +438,33 @@ document.addEventListener('click', (e) => {
 });
 
 // Tabs (WAI-ARIA pattern: arrow keys move, the selected tab alone is in the tab order).
-{
-  const tabs = [...document.querySelectorAll<HTMLButtonElement>('[role="tab"]')];
-  const select = (t: HTMLButtonElement) => {
-    for (const o of tabs) {
-      const on = o === t;
-      o.setAttribute('aria-selected', String(on));
-      o.tabIndex = on ? 0 : -1;
-      byId(o.getAttribute('aria-controls')!).hidden = !on;
-    }
-  };
-  tabs.forEach((t, i) => {
-    t.addEventListener('click', () => select(t));
-    t.addEventListener('keydown', (e) => {
-      const d = e.key === 'ArrowRight' ? 1 : e.key === 'ArrowLeft' ? -1 : 0;
-      if (d) {
-        const next = tabs[(i + d + tabs.length) % tabs.length];
-        select(next);
-        next.focus();
-        e.preventDefault();
-      }
-    });
-  });
+const TABS: Record<View | 'play', string> = { play: 'tab-play', robust: 'tab-robust', about: 'tab-about' };
+const tabs = [...document.querySelectorAll<HTMLButtonElement>('[role="tab"]')];
+
+function selectTab(name: View | 'play'): void {
+  view = name;
+  for (const o of tabs) {
+    const on = o.id === TABS[name];
+    o.setAttribute('aria-selected', String(on));
+    o.tabIndex = on ? 0 : -1;
+    byId(o.getAttribute('aria-controls')!).hidden = !on;
+  }
+  robust?.shown(name === 'robust');
+  if (state) writeHash();
 }
+
+const tabName = (t: HTMLButtonElement): View | 'play' => (Object.keys(TABS) as (View | 'play')[]).find((k) => TABS[k] === t.id) ?? 'play';
+tabs.forEach((t, i) => {
+  t.addEventListener('click', () => selectTab(tabName(t)));
+  t.addEventListener('keydown', (e) => {
+    const d = e.key === 'ArrowRight' ? 1 : e.key === 'ArrowLeft' ? -1 : 0;
+    if (d) {
+      const next = tabs[(i + d + tabs.length) % tabs.length];
+      selectTab(tabName(next));
+      next.focus();
+      e.preventDefault();
+    }
+  });
+});
 
 byId('controls').addEventListener('submit', (e) => e.preventDefault());

@@ -1,8 +1,11 @@
-// Share links: `#p=<preset>&c=<base64url JSON>&off=<loop indices>&log=1&loge=1&embed=<panels>`.
+// Share links: `#p=<preset>&c=<base64url JSON>&off=<loop indices>&log=1&loge=1&embed=<panels>`,
+// plus the robustness map: `m=<base64url JSON>` (its settings, when not the defaults) and
+// `view=robust` (the tab to open).
 // `c` is a compact diff of the config from its preset: a list of [path, value] pairs. Objects
 // and same-length arrays are diffed member by member; anything else (a changed `type`, a loop
 // added) is replaced whole. JSON keeps every double exact, so the link reproduces the numbers.
 // Everything read here is untrusted: parsed strictly, size-limited, never inserted as HTML.
+import { compactMap, parseMap, type MapSettings } from './map-settings';
 import { deepEqual, formatPath, isPlainObject, parsePath, setPath, clone, type Segment } from './paths';
 
 export type Patch = [string, unknown][];
@@ -19,7 +22,14 @@ export interface LinkState {
   /** Log scale on the estimation-error plots. */
   logEst: boolean;
   embed: Panel[] | null;
+  /** Robustness map settings; null: the defaults. */
+  map: MapSettings | null;
+  /** The tab to show; null: the Playground. */
+  view: View | null;
 }
+
+export const VIEWS = ['robust', 'about'] as const;
+export type View = (typeof VIEWS)[number];
 
 const MAX_HASH = 16384;
 
@@ -97,6 +107,9 @@ export function encodeLink(s: LinkState): string {
   if (s.log) parts.push('log=1');
   if (s.logEst) parts.push('loge=1');
   if (s.embed) parts.push(`embed=${s.embed.join(',')}`);
+  const map = s.map ? compactMap(s.map) : null;
+  if (map !== null) parts.push(`m=${b64urlEncode(JSON.stringify(map))}`);
+  if (s.view) parts.push(`view=${s.view}`);
   return parts.join('&');
 }
 
@@ -105,18 +118,19 @@ export function encodeLink(s: LinkState): string {
  * shows it and falls back to the preset. Unknown presets are reported here; a patch that
  * does not validate is reported by the core later.
  */
-export function decodeLink(hash: string, presets: string[], fallback: string): { state: LinkState; problems: string[] } {
-  const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null };
+export function decodeLink(hash: string, presets: string[], fallback: string): { state: LinkState; problems: string[]; mapProblem: string | null } {
+  const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null, map: null, view: null };
   const problems: string[] = [];
+  let mapProblem: string | null = null;
   const raw = hash.startsWith('#') ? hash.slice(1) : hash;
-  if (raw === '') return { state, problems };
+  if (raw === '') return { state, problems, mapProblem };
   if (raw.length > MAX_HASH) {
     problems.push(`the link is too long (${raw.length} characters; at most ${MAX_HASH})`);
-    return { state, problems };
+    return { state, problems, mapProblem };
   }
   const q = new URLSearchParams(raw);
   for (const key of q.keys()) {
-    if (!['p', 'c', 'off', 'log', 'loge', 'embed'].includes(key)) problems.push(`unknown link parameter "${key.slice(0, 40)}" ignored`);
+    if (!['p', 'c', 'off', 'log', 'loge', 'embed', 'm', 'view'].includes(key)) problems.push(`unknown link parameter "${key.slice(0, 40)}" ignored`);
   }
   const p = q.get('p');
   if (p !== null) {
@@ -149,5 +163,17 @@ export function decodeLink(hash: string, presets: string[], fallback: string): {
     const good = names.filter((n): n is Panel => (PANELS as readonly string[]).includes(n));
     state.embed = good.length > 0 ? good : [...PANELS.slice(0, 4)];
   }
-  return { state, problems };
+  // The map's settings stand apart: a bad map part costs only the map its settings.
+  const m = q.get('m');
+  if (m !== null) {
+    try {
+      state.map = parseMap(JSON.parse(b64urlDecode(m)));
+    } catch (e) {
+      mapProblem = `the robustness map settings in the link could not be read (${e instanceof Error ? e.message : String(e)})`;
+    }
+  }
+  const view = q.get('view');
+  if (view !== null && (VIEWS as readonly string[]).includes(view)) state.view = view as View;
+  else if (view !== null) problems.push(`unknown link parameter "view=${view.slice(0, 20)}" ignored`);
+  return { state, problems, mapProblem };
 }

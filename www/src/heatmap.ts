@@ -1,0 +1,356 @@
+// One heatmap on a canvas: a cell per grid point (first axis across, second up), tick values
+// and titles with units, a colour bar, distinct marks for diverged and missing cells, and a
+// hover / keyboard cursor that reports through a callback (the view writes the readout).
+// Cells are drawn on whole device pixels, so neighbours never blend into colours that are
+// not on the colour map.
+import { cssAt, lutCanvas, position, ticks, type Scale } from './colormap';
+
+export type CellState = 'pending' | 'value' | 'missing' | 'diverged';
+
+export interface HeatmapModel {
+  xs: number[];
+  /** Values of the second axis; [] for a one-parameter strip. */
+  ys: number[];
+  xTitle: string;
+  yTitle: string;
+  /** Colour-bar title (metric and unit). */
+  barTitle: string;
+  state(i: number): CellState;
+  value(i: number): number | null;
+  scale: Scale | null;
+}
+
+export interface HeatmapEvents {
+  /** The cursor moved to point `i` (null: left the map). */
+  active(i: number | null): void;
+  open(i: number): void;
+}
+
+const FONT = '12px system-ui, sans-serif';
+const PENDING = '#efefec';
+const HATCH = '#77776f';
+const CROSS = '#111111';
+
+/** Draws one cell's look (also used for the legend's swatches). x, y, w, h in device px. */
+export function drawCell(ctx: CanvasRenderingContext2D, st: CellState, color: string | null, x: number, y: number, w: number, h: number, dpr: number): void {
+  ctx.fillStyle = st === 'value' && color ? color : st === 'pending' ? PENDING : '#ffffff';
+  ctx.fillRect(x, y, w, h);
+  if (st === 'missing') {
+    // Diagonal hatching, 4 CSS px apart: "no value here".
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(x, y, w, h);
+    ctx.clip();
+    ctx.strokeStyle = HATCH;
+    ctx.lineWidth = Math.max(1, dpr);
+    const step = 4 * dpr;
+    ctx.beginPath();
+    for (let d = -h; d < w; d += step) {
+      ctx.moveTo(x + d, y + h);
+      ctx.lineTo(x + d + h, y);
+    }
+    ctx.stroke();
+    ctx.restore();
+  } else if (st === 'diverged') {
+    const inset = Math.min(w, h) * 0.15;
+    ctx.strokeStyle = CROSS;
+    ctx.lineWidth = Math.max(1.5 * dpr, Math.min(w, h) * 0.12);
+    ctx.beginPath();
+    ctx.moveTo(x + inset, y + inset);
+    ctx.lineTo(x + w - inset, y + h - inset);
+    ctx.moveTo(x + w - inset, y + inset);
+    ctx.lineTo(x + inset, y + h - inset);
+    ctx.stroke();
+  }
+}
+
+interface Layout {
+  w: number;
+  h: number;
+  left: number;
+  top: number;
+  pw: number;
+  ph: number;
+  nx: number;
+  ny: number;
+  barTop: number;
+}
+
+export class Heatmap {
+  readonly canvas: HTMLCanvasElement;
+  private model: HeatmapModel | null = null;
+  private layout: Layout | null = null;
+  private cursor: { ix: number; iy: number } | null = null;
+  private fromKeys = false;
+
+  constructor(private host: HTMLElement, label: string, private on: HeatmapEvents) {
+    this.canvas = document.createElement('canvas');
+    this.canvas.className = 'heatmap';
+    this.canvas.tabIndex = 0;
+    // A custom widget: arrow keys move between cells, so screen readers must pass them on.
+    this.canvas.setAttribute('role', 'application');
+    this.canvas.setAttribute('aria-roledescription', 'heat map');
+    this.canvas.setAttribute('aria-label', label);
+    host.append(this.canvas);
+    this.canvas.addEventListener('mousemove', (e) => this.hover(e));
+    this.canvas.addEventListener('mouseleave', () => {
+      if (this.fromKeys) return;
+      this.cursor = null;
+      this.on.active(null);
+      this.draw();
+    });
+    this.canvas.addEventListener('click', (e) => {
+      const c = this.cellAt(e.offsetX, e.offsetY);
+      if (c) this.on.open(this.index(c.ix, c.iy));
+    });
+    this.canvas.addEventListener('keydown', (e) => this.key(e));
+    this.canvas.addEventListener('focus', () => {
+      this.fromKeys = true;
+      this.cursor ??= { ix: 0, iy: 0 };
+      this.moved();
+    });
+    this.canvas.addEventListener('blur', () => {
+      this.fromKeys = false;
+      this.cursor = null;
+      this.on.active(null);
+      this.draw();
+    });
+  }
+
+  set(model: HeatmapModel): void {
+    this.model = model;
+    if (this.cursor) {
+      const n = this.dims();
+      this.cursor = { ix: Math.min(this.cursor.ix, n.nx - 1), iy: Math.min(this.cursor.iy, n.ny - 1) };
+    }
+    this.draw();
+  }
+
+  /** Grid index of a cell: the first axis varies slowest (the core's row-major order). */
+  index(ix: number, iy: number): number {
+    return ix * this.dims().ny + iy;
+  }
+
+  /** Centre of point `i` in CSS px relative to the canvas (for tooltips and tests). */
+  centre(i: number): { x: number; y: number } | null {
+    const L = this.layout;
+    if (!L) return null;
+    const ix = Math.floor(i / L.ny);
+    const iy = i % L.ny;
+    return { x: L.left + (ix + 0.5) * (L.pw / L.nx), y: L.top + (L.ny - iy - 0.5) * (L.ph / L.ny) };
+  }
+
+  private dims(): { nx: number; ny: number } {
+    return { nx: this.model?.xs.length ?? 1, ny: Math.max(1, this.model?.ys.length ?? 1) };
+  }
+
+  private cellAt(x: number, y: number): { ix: number; iy: number } | null {
+    const L = this.layout;
+    if (!L) return null;
+    const fx = (x - L.left) / L.pw;
+    const fy = (y - L.top) / L.ph;
+    if (fx < 0 || fx >= 1 || fy < 0 || fy >= 1) return null;
+    return { ix: Math.floor(fx * L.nx), iy: L.ny - 1 - Math.floor(fy * L.ny) };
+  }
+
+  private hover(e: MouseEvent): void {
+    const c = this.cellAt(e.offsetX, e.offsetY);
+    this.fromKeys = false;
+    if (c?.ix === this.cursor?.ix && c?.iy === this.cursor?.iy) return;
+    this.cursor = c;
+    if (c) this.moved();
+    else {
+      this.on.active(null);
+      this.draw();
+    }
+  }
+
+  private key(e: KeyboardEvent): void {
+    const { nx, ny } = this.dims();
+    const c = this.cursor ?? { ix: 0, iy: 0 };
+    const moves: Record<string, [number, number]> = {
+      ArrowLeft: [c.ix - 1, c.iy], ArrowRight: [c.ix + 1, c.iy], ArrowUp: [c.ix, c.iy + 1], ArrowDown: [c.ix, c.iy - 1],
+      Home: [0, c.iy], End: [nx - 1, c.iy], PageUp: [c.ix, ny - 1], PageDown: [c.ix, 0],
+    };
+    if (e.key in moves) {
+      const [ix, iy] = moves[e.key];
+      this.cursor = { ix: Math.min(nx - 1, Math.max(0, ix)), iy: Math.min(ny - 1, Math.max(0, iy)) };
+      this.fromKeys = true;
+      this.moved();
+      e.preventDefault();
+    } else if (e.key === 'Enter' || e.key === ' ') {
+      if (this.cursor) this.on.open(this.index(this.cursor.ix, this.cursor.iy));
+      e.preventDefault();
+    } else if (e.key === 'Escape') {
+      this.on.active(null);
+    }
+  }
+
+  private moved(): void {
+    this.draw();
+    if (this.cursor) this.on.active(this.index(this.cursor.ix, this.cursor.iy));
+  }
+
+  private measure(ctx: CanvasRenderingContext2D, m: HeatmapModel, width: number): Layout {
+    const nx = m.xs.length;
+    const ny = Math.max(1, m.ys.length);
+    ctx.font = FONT;
+    const yLabelW = m.ys.length ? Math.max(...m.ys.map((v) => ctx.measureText(tick(v)).width)) : 0;
+    const left = Math.ceil((m.ys.length ? 18 + yLabelW + 8 : 8));
+    const right = 12;
+    const top = 8;
+    const pw = Math.max(40, width - left - right);
+    const ph = m.ys.length ? Math.round(Math.min(pw * 1.1, Math.max(pw * 0.55, (pw * ny) / nx))) : 40;
+    // Below the plot: tick labels, the axis title, then the colour bar's title, bar and ticks.
+    const barTop = top + ph + 64;
+    return { w: width, h: barTop + 36, left, top, pw, ph, nx, ny, barTop };
+  }
+
+  draw(): void {
+    const m = this.model;
+    if (!m) return;
+    const width = Math.max(220, Math.floor(this.host.clientWidth));
+    const dpr = window.devicePixelRatio || 1;
+    const probe = this.canvas.getContext('2d');
+    if (!probe) return;
+    const L = this.measure(probe, m, width);
+    this.layout = L;
+    if (this.canvas.width !== Math.round(L.w * dpr) || this.canvas.height !== Math.round(L.h * dpr)) {
+      this.canvas.width = Math.round(L.w * dpr);
+      this.canvas.height = Math.round(L.h * dpr);
+    }
+    this.canvas.style.width = `${L.w}px`;
+    this.canvas.style.height = `${L.h}px`;
+    this.canvas.dataset.plot = [L.left, L.top, L.pw, L.ph].join(',');
+    this.canvas.dataset.grid = `${L.nx}x${L.ny}`;
+    this.canvas.dataset.bar = [L.left, L.barTop, L.pw, 12].join(',');
+    const ctx = probe;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.fillStyle = '#ffffff';
+    ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
+
+    // Cells, on whole device pixels.
+    const X = (k: number) => Math.round((L.left + (k * L.pw) / L.nx) * dpr);
+    const Y = (k: number) => Math.round((L.top + (k * L.ph) / L.ny) * dpr);
+    for (let ix = 0; ix < L.nx; ix++) {
+      for (let row = 0; row < L.ny; row++) {
+        const iy = L.ny - 1 - row;
+        const i = ix * L.ny + iy;
+        const st = m.state(i);
+        const v = st === 'value' ? m.value(i) : null;
+        const color = v !== null && m.scale ? cssAt(position(m.scale, v)) : null;
+        drawCell(ctx, st, color, X(ix), Y(row), X(ix + 1) - X(ix), Y(row + 1) - Y(row), dpr);
+      }
+    }
+
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.strokeStyle = '#555';
+    ctx.lineWidth = 1;
+    ctx.strokeRect(L.left - 0.5, L.top - 0.5, L.pw + 1, L.ph + 1);
+    ctx.fillStyle = '#161616';
+    ctx.font = FONT;
+
+    // x ticks: every k-th column, k chosen so labels do not overlap (and the last one shows
+    // when k divides the count).
+    const cw = L.pw / L.nx;
+    const xLabels = m.xs.map((v) => tick(v));
+    const xw = Math.max(...xLabels.map((s) => ctx.measureText(s).width)) + 8;
+    const kx = stride(L.nx, Math.ceil(xw / cw));
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'top';
+    for (let ix = 0; ix < L.nx; ix += kx) {
+      const cx = L.left + (ix + 0.5) * cw;
+      ctx.fillRect(cx - 0.5, L.top + L.ph, 1, 4);
+      ctx.fillText(xLabels[ix], cx, L.top + L.ph + 6);
+    }
+    ctx.fillText(m.xTitle, L.left + L.pw / 2, L.top + L.ph + 24, L.w - 8);
+
+    if (m.ys.length) {
+      const ch = L.ph / L.ny;
+      const ky = stride(L.ny, Math.ceil(20 / ch));
+      ctx.textAlign = 'right';
+      ctx.textBaseline = 'middle';
+      for (let iy = 0; iy < L.ny; iy += ky) {
+        const cy = L.top + (L.ny - iy - 0.5) * ch;
+        ctx.fillRect(L.left - 4, cy - 0.5, 4, 1);
+        ctx.fillText(tick(m.ys[iy]), L.left - 6, cy);
+      }
+      ctx.save();
+      ctx.translate(10, L.top + L.ph / 2);
+      ctx.rotate(-Math.PI / 2);
+      ctx.textAlign = 'center';
+      ctx.fillText(m.yTitle, 0, 0, L.ph + 12);
+      ctx.restore();
+    }
+
+    this.drawBar(ctx, m, L, dpr);
+
+    if (this.cursor) {
+      const x0 = L.left + this.cursor.ix * cw;
+      const ch = L.ph / L.ny;
+      const y0 = L.top + (L.ny - 1 - this.cursor.iy) * ch;
+      ctx.lineWidth = 3;
+      ctx.strokeStyle = '#000';
+      ctx.strokeRect(x0 - 1, y0 - 1, cw + 2, ch + 2);
+      ctx.lineWidth = 1.5;
+      ctx.strokeStyle = '#fff';
+      ctx.strokeRect(x0 - 1, y0 - 1, cw + 2, ch + 2);
+    }
+  }
+
+  private drawBar(ctx: CanvasRenderingContext2D, m: HeatmapModel, L: Layout, dpr: number): void {
+    const s = m.scale;
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'top';
+    ctx.fillStyle = '#161616';
+    ctx.fillText(m.barTitle + (s ? (s.log ? ', log scale' : ', linear scale') : ''), L.left, L.barTop - 17, L.pw);
+    if (!s) {
+      ctx.fillStyle = '#555';
+      ctx.fillText('no values yet', L.left, L.barTop + 2);
+      return;
+    }
+    const x0 = Math.round(L.left * dpr);
+    const x1 = Math.round((L.left + L.pw) * dpr);
+    const y0 = Math.round(L.barTop * dpr);
+    const hh = Math.round(12 * dpr);
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    // Nearest-neighbour scaling of the 256 colours: every bar pixel is a colour of the map.
+    ctx.imageSmoothingEnabled = false;
+    ctx.drawImage(lutCanvas(), x0, y0, x1 - x0, hh);
+    ctx.imageSmoothingEnabled = true;
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.fillStyle = '#161616';
+    ctx.textAlign = 'center';
+    const at = (v: number) => (s.hi === s.lo ? L.left + L.pw / 2 : L.left + position(s, v) * L.pw);
+    let lastRight = -Infinity;
+    for (const v of ticks(s, Math.max(2, Math.floor(L.pw / 60)))) {
+      const x = at(v);
+      const label = tick(v);
+      const w = ctx.measureText(label).width;
+      ctx.fillRect(x - 0.5, L.barTop + 12, 1, 4);
+      const cx = Math.min(L.left + L.pw - w / 2, Math.max(L.left + w / 2, x));
+      if (cx - w / 2 < lastRight + 6) continue;
+      ctx.fillText(label, cx, L.barTop + 18);
+      lastRight = cx + w / 2;
+    }
+  }
+}
+
+/** Tick labels: 3 significant digits, no trailing zeros (`1e-4`, `0.25`, `1.5e-3`). */
+function tick(v: number): string {
+  const a = Math.abs(v);
+  if (v === 0 || !Number.isFinite(v)) return String(v);
+  if (a < 1e-3 || a >= 1e5) {
+    const [m, e] = v.toExponential(2).split('e');
+    return `${Number(m)}e${Number(e)}`;
+  }
+  return String(Number(v.toPrecision(3)));
+}
+
+/** A tick stride ≥ `min` that divides n − 1 when one is close, so the last tick shows too. */
+function stride(n: number, min: number): number {
+  const k = Math.max(1, min);
+  if (n <= 1) return 1;
+  for (let s = k; s <= 2 * k; s++) if ((n - 1) % s === 0) return s;
+  return k;
+}
