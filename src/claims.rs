@@ -195,7 +195,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             };
         }
         c1.push(Check {
-            description: format!("time for |η_e| to enter and stay within {} (m, m, rad), {on}", ftdo_band(case1)),
+            description: format!("time for |η_e| to enter and stay within {} (m, m, rad), {on}", tracking_band(case1)),
             criterion: "proposed + FTDO settles earlier than traditional BSMC in every DOF".into(),
             figures,
             pass: Some(pass),
@@ -456,6 +456,6 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
     ClaimsReport { case, compensation, case1: m1, case2: m2, claims }
 }
 
-fn ftdo_band(sim: &Simulation) -> f64 {
+fn tracking_band(sim: &Simulation) -> f64 {
     sim.scenario().metrics.band
 }

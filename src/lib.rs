@@ -14,7 +14,8 @@
 //! Modules, from the ground up: [`model`] (eq 1–4), [`reference`] (eq 28), [`disturbance`]
 //! (eq 29), [`observer`] (eq 5–7, 30), [`control`] (eq 14–24, 31), [`sim`] (closed loop,
 //! integrators, recorder, step/run API), [`metrics`], [`config`] and [`validate`] (scenarios and
-//! presets), [`claims`] (the paper's five claims, checked).
+//! presets), [`claims`] (the paper's five claims, checked), [`sweep`] (parameter maps),
+//! [`report`] (text and file output).
 
 // Per-DOF loops index several parallel arrays (gains, units, names) by the same i.
 #![allow(clippy::needless_range_loop)]

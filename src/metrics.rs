@@ -206,8 +206,8 @@ impl MetricsAccumulator {
         self.t_last = t;
     }
 
-    /// The metrics so far. `finished` says whether the run reached its end: settling times
-    /// of an unfinished run are provisional.
+    /// The metrics so far, with the loop's `status`; settling times of a run that has not
+    /// finished are provisional.
     pub fn finish(&self, head: LoopHead, status: Status) -> LoopMetrics {
         let arr = |v: V3| [v.x, v.y, v.z];
         let ss = |v: V3| (self.ss_count > 0).then(|| arr(v));

@@ -34,8 +34,8 @@ fn case1_and_case2_closed_loops_converge() {
                 assert!(m.stability.as_ref().unwrap().holds);
             }
             if let Some(est) = &m.estimation {
-                // The observers converge: steady-state estimation error well below 1 % of
-                // the smallest bias of the disturbance (0.9 N).
+                // The observers converge: steady-state estimation error below 1 % of the
+                // smallest bias of the scaled disturbance (0.9 N × a, a = 1 or 2 = case).
                 assert!(est.max_ss.unwrap().iter().all(|e| *e < 9e-3 * case as f64), "{} {:?}", m.id, est.max_ss);
             }
         }
