@@ -27,6 +27,7 @@ pub mod disturbance;
 pub mod metrics;
 pub mod model;
 pub mod observer;
+pub mod output;
 pub mod reference;
 pub mod report;
 pub mod sim;

@@ -143,17 +143,13 @@ pub struct RunSummary<'a> {
     pub loops: Vec<LoopMetrics>,
 }
 
-/// Writes `dir/<loop-id>.csv` for each loop and `dir/metrics.json`.
-pub fn write_outputs(sim: &Simulation, dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
-    std::fs::create_dir_all(dir)?;
-    let mut written = Vec::new();
+/// Writes `dir/<loop-id>.csv` for each loop and `dir/metrics.json` (last, as the completion
+/// marker), each atomically (see [`crate::output`]).
+pub fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Vec<std::path::PathBuf>, crate::output::OutputError> {
+    let mut out = crate::output::OutputDir::open(dir)?;
     for l in sim.loops() {
         if let Some(rec) = l.recorder() {
-            let path = dir.join(format!("{}.csv", l.id()));
-            let mut f = std::io::BufWriter::new(std::fs::File::create(&path)?);
-            rec.write_csv(&mut f)?;
-            std::io::Write::flush(&mut f)?;
-            written.push(path);
+            out.stage(&format!("{}.csv", l.id()), |w| rec.write_csv(w))?;
         }
     }
     let summary = RunSummary {
@@ -162,8 +158,7 @@ pub fn write_outputs(sim: &Simulation, dir: &Path) -> std::io::Result<Vec<std::p
         warnings: sim.warnings().iter().map(|w| w.to_string()).collect(),
         loops: sim.metrics(),
     };
-    let path = dir.join("metrics.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?)?;
-    written.push(path);
-    Ok(written)
+    let json = serde_json::to_string_pretty(&summary).expect("metrics serialise");
+    out.stage("metrics.json", |w| w.write_all(json.as_bytes()))?;
+    out.commit("metrics.json")
 }

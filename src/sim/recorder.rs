@@ -94,7 +94,7 @@ impl Recorder {
 
     /// Writes a header line and one line per sample. Numbers are Rust's shortest
     /// round-trip form, so parsing them back gives the same `f64` bits.
-    pub fn write_csv<W: Write>(&self, w: &mut W) -> std::io::Result<()> {
+    pub fn write_csv<W: Write + ?Sized>(&self, w: &mut W) -> std::io::Result<()> {
         writeln!(w, "{}", self.names.join(","))?;
         let mut buf = ryu::Buffer::new();
         let mut line = String::with_capacity(24 * self.names.len());
