@@ -38,10 +38,7 @@ fn temp_name(path: &Path) -> PathBuf {
 
 /// Writes `path` atomically: `write` fills a temporary file beside it, which is synced and
 /// renamed over `path`. On any error the temporary file is removed and `path` is untouched.
-pub fn write_file_atomic(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-) -> Result<(), OutputError> {
+pub fn write_file_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), OutputError> {
     let tmp = stage_file(path, write)?;
     fs::rename(&tmp, path).map_err(|e| {
         let _ = fs::remove_file(&tmp);
@@ -86,7 +83,11 @@ impl OutputDir {
     }
 
     /// Stages the file `name` (a plain file name, no directories), filled by `write`.
-    pub fn stage(&mut self, name: &str, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), OutputError> {
+    pub fn stage(
+        &mut self,
+        name: &str,
+        write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+    ) -> Result<(), OutputError> {
         let path = self.dir.join(name);
         let tmp = stage_file(&path, write)?;
         self.staged.push((tmp, path));
