@@ -120,7 +120,7 @@ pub fn eq29_dofs() -> [DofSignal; 3] {
 }
 
 /// A disturbance ready to evaluate: every kind reduced to a scaled sum of sinusoids.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct DisturbanceSignal {
     scale: f64,
     dofs: [DofSignal; 3],
@@ -137,6 +137,17 @@ impl DisturbanceSignal {
         }
     }
 
+    /// The scale `a` that multiplies the sum.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// The same signal with scale 1: `at(t)` of the original is `scale() · ` this one's,
+    /// bit for bit (a product with 1 is exact).
+    pub fn unscaled(&self) -> Self {
+        Self { scale: 1.0, dofs: self.dofs.clone() }
+    }
+
     /// `τ_do(t)`.
     pub fn at(&self, t: f64) -> V3 {
         let dof = |d: &DofSignal| {
@@ -144,8 +155,8 @@ impl DisturbanceSignal {
             for s in &d.terms {
                 let arg = s.frequency * t + s.phase;
                 let w = match s.wave {
-                    Wave::Sin => libm::sin(arg),
-                    Wave::Cos => libm::cos(arg),
+                    Wave::Sin => crate::fmath::sin(arg),
+                    Wave::Cos => crate::fmath::cos(arg),
                 };
                 sum += s.amplitude * w;
             }

@@ -24,6 +24,7 @@ pub mod claims;
 pub mod config;
 pub mod control;
 pub mod disturbance;
+pub mod fmath;
 pub mod metrics;
 pub mod model;
 pub mod observer;

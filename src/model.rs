@@ -88,7 +88,7 @@ pub struct Rotation {
 impl Rotation {
     #[inline]
     pub fn new(psi: f64) -> Self {
-        let (sin, cos) = libm::sincos(psi);
+        let (sin, cos) = crate::fmath::sincos(psi);
         Self { sin, cos }
     }
 

@@ -91,7 +91,7 @@ impl Reference {
         match *self {
             Reference::Circle(Circle { center, radius, rate, heading_offset }) => {
                 let theta = rate * t;
-                let (s, c) = libm::sincos(theta);
+                let (s, c) = crate::fmath::sincos(theta);
                 let w2 = rate * rate;
                 RefSample {
                     eta: V3::new(center[0] + radius * c, center[1] + radius * s, theta + heading_offset),
@@ -109,8 +109,8 @@ impl Reference {
             }
             Reference::FigureEight(FigureEight { center, amplitude: [ax, ay], rate: w, heading_offset }) => {
                 let theta = w * t;
-                let (s1, c1) = libm::sincos(theta);
-                let (s2, c2) = libm::sincos(2.0 * theta);
+                let (s1, c1) = crate::fmath::sincos(theta);
+                let (s2, c2) = crate::fmath::sincos(2.0 * theta);
                 let (xd, yd) = (ax * w * c1, 2.0 * ay * w * c2);
                 let (xdd, ydd) = (-ax * w * w * s1, -4.0 * ay * w * w * s2);
                 let (xddd, yddd) = (-ax * w * w * w * c1, -8.0 * ay * w * w * w * c2);

@@ -9,6 +9,7 @@ pub mod bsmc;
 pub mod cf_bsmc;
 pub mod command_filter;
 
+use crate::fmath;
 use crate::model::{Nominal, Rotation, V3};
 use crate::reference::RefSample;
 use crate::sim::integrator::BlockRate;
@@ -79,8 +80,8 @@ impl ControllerConfig {
     }
 }
 
-/// `tanh` element-wise, with `libm` so native and wasm agree bit for bit.
+/// `tanh` element-wise, with [`crate::fmath`] (deterministic: native and wasm agree bit for bit).
 #[inline]
 pub(crate) fn tanh3(v: &V3) -> V3 {
-    V3::new(libm::tanh(v.x), libm::tanh(v.y), libm::tanh(v.z))
+    V3::new(fmath::tanh(v.x), fmath::tanh(v.y), fmath::tanh(v.z))
 }

@@ -13,6 +13,7 @@
 //! when `1/2 < β1 < 1 < β2 < 2`. Initial state `σ̂1(0) = M̂ υ(0)`, `σ̂2(0) = 0`.
 
 use super::{nominal_mass, ObsState, Observer};
+use crate::fmath;
 use crate::model::{Nominal, V3};
 use crate::sim::integrator::BlockRate;
 use serde::{Deserialize, Serialize};
@@ -49,9 +50,9 @@ pub fn phi(x: f64, beta1: f64, beta2: f64) -> (f64, f64) {
         return (0.0, 0.0);
     }
     let a = x.abs();
-    let l = libm::log(a);
-    let q1 = libm::exp((beta1 - 1.0) * l);
-    let q2 = libm::exp((beta2 - 1.0) * l);
+    let l = fmath::ln(a);
+    let q1 = fmath::exp((beta1 - 1.0) * l);
+    let q2 = fmath::exp((beta2 - 1.0) * l);
     let phi1 = a * (q1 + q2);
     let dphi1 = beta1 * q1 + beta2 * q2;
     let s = if x > 0.0 { 1.0 } else { -1.0 };

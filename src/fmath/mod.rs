@@ -1,0 +1,192 @@
+//! Deterministic elementary functions for the inner loop: `exp`, `ln`, `tanh` and `sincos`.
+//!
+//! Why not `libm` directly: a Case 1 step spends most of its time in `libm`'s fdlibm
+//! routines (a rational `exp` and `log` with a division each, `tanh` through a full `expm1`),
+//! called out of line. The ones here are table-driven, division-free where possible and
+//! inlined, yet still **plain IEEE-754 `f64` arithmetic** — additions, multiplications,
+//! divisions and bit manipulation, no fused multiply-add (Rust never contracts `a * b + c`),
+//! no platform intrinsics — so they give the same bits on x86_64 and wasm32, which the Node
+//! parity tests check value by value.
+//!
+//! Accuracy (measured by `tests` against double-double references, and against `libm`):
+//!
+//! * [`exp`]: `2^(k + i/128) · (1 + tail_i + p(r))`, `|r| ≤ ln2/256`, `p` the Taylor
+//!   polynomial of `e^r − 1` to degree 5 (truncation `r⁶/720 < 2^-60`); ≤ 0.52 ulp.
+//! * [`ln`]: `k ln2 + ln c_i + ln(1 + r)` with a 10-bit `1/c_i` that makes `r = z/c_i − 1`
+//!   exact, the sum in double-double; near 1 (`|x − 1| < 2^-7`) the series in `x − 1`.
+//!   Degree-9 Taylor series (truncation `< 2^-66` relative); ≤ 0.52 ulp.
+//! * [`tanh`]: for `|x| > ln(5/3)/2` `libm`'s formulas `t/(t + 2)`, `1 − 2/(t + 2)` with
+//!   `t = e^{2|x|} − 1` from the same table as `exp` (one lookup, instead of a full `expm1`);
+//!   below, its odd Taylor series to `x^25`. No worse than `libm::tanh` (up to 2 ulp), and
+//!   ≈ 0.5 ulp for small `|x|`, where `libm` is worst.
+//! * [`sincos`], [`sin`], [`cos`]: `libm`'s own argument reduction (fdlibm `rem_pio2`, small
+//!   and medium cases) and kernels, inlined, computing the reduction once for both values;
+//!   the **same bits** as `libm::sin`/`libm::cos` for every input.
+//!
+//! Outside the fast ranges (`|x| ≥ 708` for `exp`, non-normal or non-positive `x` for `ln`,
+//! `|x| ≥ 22` for `tanh`, `|x| ≥ 2^20·π/2` for the trigonometric ones, and every NaN or
+//! infinity) each function returns `libm`'s value, so special cases behave exactly as before.
+
+#[rustfmt::skip]
+mod tables;
+mod trig;
+
+pub use trig::{cos, sin, sincos};
+
+use tables::{EXP_HI, EXP_TAIL, LOG_C_HI, LOG_C_LO, LOG_INVC};
+
+/// `128/ln 2`, rounded.
+const INV_LN2_N: f64 = 184.6649652337873;
+/// `ln2/128` split: the high part has 36 significant bits, so `k · LN2_HI_N` is exact for
+/// `|k| < 2^17`.
+const LN2_HI_N: f64 = 0.005415212348111709;
+const LN2_LO_N: f64 = 1.2864023111638346e-14;
+/// `1.5 · 2^52`: adding it rounds to an integer held in the low mantissa bits.
+const SHIFT: f64 = 6_755_399_441_055_744.0;
+
+/// fdlibm's split of `ln 2`: 32 significant bits in the high part (so `k · LN2_HI` is exact
+/// for every binary exponent `k`), the rest rounded.
+const LN2_HI: f64 = 0.6931471803691238;
+const LN2_LO: f64 = 1.9082149292705877e-10;
+
+/// `(scale, tmp)` with `e^x = scale · (1 + tmp)`, `scale = 2^(k + i/128)` (a normal double)
+/// and `|tmp| < 0.0028`; for `|x| < 708`.
+#[inline(always)]
+fn exp_parts(x: f64) -> (f64, f64) {
+    let z = INV_LN2_N * x;
+    let kd = (z + SHIFT) - SHIFT;
+    let n = kd as i64;
+    // x − kd·ln2/128: the first difference is exact (kd·LN2_HI_N is exact and close to x).
+    let r = (x - kd * LN2_HI_N) - kd * LN2_LO_N;
+    let i = (n & 127) as usize;
+    let k = n >> 7;
+    let scale = f64::from_bits(EXP_HI[i].to_bits().wrapping_add((k as u64) << 52));
+    let r2 = r * r;
+    // The small terms first, so that r enters with a single rounding.
+    let tmp = EXP_TAIL[i] + r + (r2 * (0.5 + r * (1.0 / 6.0)) + r2 * r2 * (1.0 / 24.0 + r * (1.0 / 120.0)));
+    (scale, tmp)
+}
+
+/// `e^x`, ≤ 0.52 ulp (see the module notes); `libm::exp` outside `|x| < 708`.
+#[inline]
+pub fn exp(x: f64) -> f64 {
+    // Written so that NaN takes the libm branch too.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    if !(x.abs() < 708.0) {
+        return libm::exp(x);
+    }
+    let (scale, tmp) = exp_parts(x);
+    scale + scale * tmp
+}
+
+/// `e^x − 1` for `|x| < 708`, accurate for small `x` too: `scale − 1` is exact while
+/// `scale ∈ [1/2, 2]`, and at `x ≈ 0` `scale = 1` and the result is `tmp`, whose leading term
+/// is `r = x` exactly.
+#[inline(always)]
+fn expm1_fast(x: f64) -> f64 {
+    let (scale, tmp) = exp_parts(x);
+    (scale - 1.0) + scale * tmp
+}
+
+/// `ln(1 + r) − r` for `|r| < 2^-7`: the Taylor series to `r⁹` (remainder `< |r|^10/10`).
+#[inline(always)]
+fn log1p_tail(r: f64) -> f64 {
+    let r2 = r * r;
+    let odd = 1.0 / 3.0 + r2 * (1.0 / 5.0 + r2 * (1.0 / 7.0 + r2 * (1.0 / 9.0)));
+    let even = -0.5 + r2 * (-0.25 + r2 * (-1.0 / 6.0 + r2 * (-1.0 / 8.0)));
+    r2 * (even + r * odd)
+}
+
+/// Natural logarithm, ≤ 0.52 ulp (see the module notes); `libm::log` for zero, negative,
+/// subnormal, infinite and NaN arguments.
+#[inline]
+pub fn ln(x: f64) -> f64 {
+    let ix = x.to_bits();
+    // Positive normal finite: the bits lie in [MIN_POSITIVE, +inf).
+    if ix.wrapping_sub(0x0010_0000_0000_0000) >= 0x7FF0_0000_0000_0000 - 0x0010_0000_0000_0000 {
+        return libm::log(x);
+    }
+    let d = x - 1.0;
+    if d.abs() < 0.0078125 {
+        // Exact difference (x ∈ [1/2, 2]); the result is d + (small) with one rounding.
+        return d + log1p_tail(d);
+    }
+    // x = 2^k z, z ∈ [0x1.6p-1, 0x1.6p0); piece i from the top 7 bits of bits(z) − OFF.
+    const OFF: u64 = 0x3FE6_0000_0000_0000;
+    let tmp = ix.wrapping_sub(OFF);
+    let i = ((tmp >> 45) & 127) as usize;
+    let k = (tmp as i64) >> 52;
+    let iz = ix.wrapping_sub(tmp & (0xFFF << 52));
+    let z = f64::from_bits(iz);
+    let invc = LOG_INVC[i];
+    // z = z_hi + z_lo with z_hi of 43 bits: z_hi·invc (≤ 53 bits) and z_hi·invc − 1 (close
+    // to 1, Sterbenz) are exact, so r = a + b is known to ~2^-100.
+    let z_hi = f64::from_bits(iz & !0x3FF);
+    let a = z_hi * invc - 1.0;
+    let b = (z - z_hi) * invc;
+    let kd = k as f64;
+    // s + e1 = k·LN2_HI + LOG_C_HI exactly (Fast2Sum: |k ln2| ≥ 0.69 > |ln c| or k = 0).
+    let t1 = kd * LN2_HI;
+    let t2 = LOG_C_HI[i];
+    let s = t1 + t2;
+    let e1 = (t1 - s) + t2;
+    // hi + e2 = s + a exactly (TwoSum: no order between |s| and |a|).
+    let hi = s + a;
+    let bb = hi - s;
+    let e2 = (s - (hi - bb)) + (a - bb);
+    let lo = e1 + e2 + kd * LN2_LO + LOG_C_LO[i] + b + log1p_tail(a + b);
+    hi + lo
+}
+
+/// Taylor coefficients of `tanh` for `x^3, x^5, …, x^25`:
+/// `2^(2n)(2^(2n) − 1) B_2n / (2n)!` for `x^(2n−1)` (B the Bernoulli numbers), rounded.
+const TANH_C: [f64; 12] = [
+    -0.3333333333333333,
+    0.13333333333333333,
+    -0.05396825396825397,
+    0.021869488536155203,
+    -0.008863235529902197,
+    0.003592128036572481,
+    -0.0014558343870513183,
+    0.000590027440945586,
+    -0.00023912911424355248,
+    9.691537956929451e-05,
+    -3.927832388331683e-05,
+    1.5918905069328964e-05,
+];
+
+/// `tanh x` with one table exponential; `libm::tanh` for `|x| ≥ 22` (where it is ±1) and NaN.
+#[inline]
+pub fn tanh(x: f64) -> f64 {
+    let a = x.abs();
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    if !(a < 22.0) {
+        return libm::tanh(x);
+    }
+    // Above ln(5/3)/2, libm's two forms with a more accurate t = e^{2|x|} − 1 (near 1,
+    // 1 − 2/(t + 2) keeps the small 2/(t + 2) accurate); below, where libm loses up to
+    // 2 ulp, the odd Taylor series (no division, ≈ 0.5 ulp).
+    let y = if a > 0.549_306_144_334_054_8 {
+        1.0 - 2.0 / (expm1_fast(2.0 * a) + 2.0)
+    } else if a > 0.255_412_811_882_995_3 {
+        let t = expm1_fast(2.0 * a);
+        t / (t + 2.0)
+    } else {
+        // Taylor series x + Σ c_k x^(2k+1) to x^25: the terms fall by (x/(π/2))² ≤ 0.0265
+        // each, so the remainder is below 2^-62 relative for x ≤ ln(5/3)/2.
+        let z = a * a;
+        let mut p = TANH_C[11];
+        for c in TANH_C[..11].iter().rev() {
+            p = *c + z * p;
+        }
+        a + (a * z) * p
+    };
+    if x.is_sign_negative() {
+        -y
+    } else {
+        y
+    }
+}
+
+#[cfg(test)]
+mod tests;
