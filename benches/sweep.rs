@@ -1,41 +1,36 @@
-//! Native sweep throughput: runs (loop × grid point) per second on all cores and on one, for
-//! the page's default map settings (μ from 0 to 1, a from 0 to 4, the paper's three loops,
-//! 100 s at 1 ms) on a 5 × 5 grid. `cargo bench --bench sweep`.
+//! Wall time of the default robustness map (`docs/default-map.json`: μ 0–1 × a 0–4 on
+//! 21 × 21 points, the paper's three loops, 100 s at 1 ms each) on all cores: the figure
+//! issue 10's goal (≤ 30 s on 2 cores) is about. `cargo bench --bench sweep`;
+//! `SWEEP_THREADS=1` for one core.
 
-use rov_sim::config::Scenario;
-use rov_sim::sweep::{run_parallel, Axis, AxisValues, Span, Sweep, SweepSpec};
+use rov_sim::sweep::{run_parallel, spec_from_json, Sweep};
 use std::time::Instant;
 
 fn main() {
-    let spec = SweepSpec {
-        base: Scenario::paper_case(1),
-        axes: vec![
-            Axis {
-                path: "plant.model_error".into(),
-                values: AxisValues::Linspace(Span { start: 0.0, stop: 1.0, num: 5 }),
-            },
-            Axis {
-                path: "disturbance.scale".into(),
-                values: AxisValues::Linspace(Span { start: 0.0, stop: 4.0, num: 5 }),
-            },
-        ],
-        loops: None,
-        metrics: Some(vec!["max_abs_error_ss".into()]),
-    };
-    let sw = Sweep::new(spec).expect("valid spec");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/docs/default-map.json")).expect("docs/default-map.json");
+    let t0 = Instant::now();
+    let sw = Sweep::new(spec_from_json(&text).expect("valid spec")).expect("valid sweep");
+    let setup = t0.elapsed().as_secs_f64();
     let points: Vec<usize> = (0..sw.len()).collect();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    for threads in [cores, 1] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
-        let t0 = Instant::now();
-        let rows = pool.install(|| run_parallel(&sw, &points, || {}));
-        let secs = t0.elapsed().as_secs_f64();
-        println!(
-            "{threads} thread(s): {} runs ({} points × 3 loops, 10⁵ RK4 steps each) in {secs:.2} s = {:.1} runs/s, {:.2} M steps/s",
-            rows.len(),
-            sw.len(),
-            rows.len() as f64 / secs,
-            rows.len() as f64 * 1e5 / secs / 1e6
-        );
-    }
+    let threads = std::env::var("SWEEP_THREADS").ok().and_then(|s| s.parse().ok()).unwrap_or(cores);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
+    let t0 = Instant::now();
+    let rows = pool.install(|| run_parallel(&sw, &points, || {}));
+    let secs = t0.elapsed().as_secs_f64();
+    let steps = rows.len() as f64 * 1e5;
+    println!(
+        "default map (docs/default-map.json): {} points × 3 loops = {} runs of 10⁵ RK4 steps on {threads} thread(s): \
+         {secs:.1} s ({:.1} runs/s, {:.2} M steps/s; spec checked in {setup:.2} s)",
+        sw.len(),
+        rows.len(),
+        rows.len() as f64 / secs,
+        steps / secs / 1e6
+    );
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "load average (1, 5, 15 min) at the end: {}",
+        load.split_whitespace().take(3).collect::<Vec<_>>().join(", ")
+    );
 }

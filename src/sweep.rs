@@ -12,6 +12,7 @@
 
 use crate::config::{self, ConfigError, Scenario};
 use crate::metrics::LoopMetrics;
+use crate::sim::exo::ExoTable;
 use crate::{SimOptions, Simulation, Status};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -198,6 +199,8 @@ pub struct Sweep {
     axes: Vec<Vec<f64>>,
     groups: Vec<&'static str>,
     columns: Vec<String>,
+    /// The reference and disturbance of the first point run, shared by every point they fit.
+    exo: std::sync::OnceLock<Option<std::sync::Arc<ExoTable>>>,
 }
 
 fn err(path: impl Into<String>, message: impl Into<String>) -> ConfigError {
@@ -322,7 +325,7 @@ impl Sweep {
             })
             .collect();
         let base = serde_json::to_value(&spec.base).map_err(|e| err("base", e.to_string()))?;
-        let sweep = Self { spec, base, axes, groups, columns };
+        let sweep = Self { spec, base, axes, groups, columns, exo: Default::default() };
         for i in 0..points {
             sweep.scenario(i)?;
         }
@@ -389,7 +392,8 @@ impl Sweep {
     /// Runs point `i`: one row per selected loop, in the base's loop order.
     pub fn run_point(&self, i: usize) -> Vec<SweepRow> {
         let s = self.scenario(i).expect("every point was validated in Sweep::new");
-        let mut sim = Simulation::with_options(s, SimOptions { record: false }).expect("validated");
+        let exo = self.exo.get_or_init(|| ExoTable::new(&s).map(std::sync::Arc::new)).clone();
+        let mut sim = Simulation::with_exo(s, SimOptions { record: false }, exo).expect("validated");
         sim.run();
         let values = self.point(i);
         sim.metrics()

@@ -2,6 +2,7 @@
 //! recorder and the step/run API.
 
 pub mod closed_loop;
+pub mod exo;
 pub mod integrator;
 pub mod recorder;
 pub mod simulation;

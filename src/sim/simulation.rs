@@ -3,9 +3,10 @@
 //!
 //! One step integrates the loop's whole state once (RK4 or Euler). The first RK4 stage is the
 //! evaluation at `(t_k, x_k)`, so the signals recorded and measured at step `k` come from it at
-//! no extra cost; the reference and the disturbance are evaluated once for the two mid-step
-//! stages and the end-of-step values are reused by the next step. Time is `t_k = k·dt`, never
-//! accumulated, and every transcendental function comes from `libm`: the same scenario gives
+//! no extra cost; the reference and the disturbance are evaluated once per time point for all
+//! loops (see [`super::exo`]): once for the two mid-step stages, and the end-of-step values
+//! are reused by the next step. The loops advance chunk by chunk, [`CHUNK`] steps at a time. Time is `t_k = k·dt`, never
+//! accumulated, and every transcendental function comes from [`crate::fmath`] (or `libm`), plain `f64` arithmetic: the same scenario gives
 //! the same bits on every platform, natively and in wasm.
 
 use crate::config::{ConfigError, ConfigWarning, LoopConfig, Scenario};
@@ -14,8 +15,8 @@ use crate::disturbance::DisturbanceSignal;
 use crate::metrics::{LoopHead, LoopMetrics, MetricsAccumulator};
 use crate::model::{Nominal, Plant, V3};
 use crate::observer::{Ftdo, Hgdo, NoObserver, Observer, ObserverConfig};
-use crate::reference::Reference;
 use crate::sim::closed_loop::{self, ClosedLoop, Exo, StateVec};
+use crate::sim::exo::{ExoPair, ExoSource, ExoTable, CHUNK};
 use crate::sim::integrator::{euler, rk4, BlockRate, Method, Stage};
 use crate::sim::recorder::{Recorder, BASE_CHANNELS, ESTIMATE_CHANNELS};
 use crate::validate::validate;
@@ -44,8 +45,9 @@ impl Status {
 /// One loop's run, type-erased so a scenario can mix observers and controllers.
 pub trait LoopRun: Send {
     fn id(&self) -> &str;
-    /// Advances up to `n` steps; stops early when the run ends or diverges.
-    fn advance(&mut self, n: u64);
+    /// Advances one step per pair of exogenous signals (mid-step, end-of-step; see
+    /// [`super::exo`]), from the step the loop is at; stops early when it diverges.
+    fn advance(&mut self, exo: &[ExoPair]);
     fn status(&self) -> &Status;
     fn steps_done(&self) -> u64;
     fn recorder(&self) -> Option<&Recorder>;
@@ -61,8 +63,6 @@ pub trait LoopRun: Send {
 struct Run<O, C, const N: usize> {
     id: String,
     sys: ClosedLoop<O, C, N>,
-    reference: Reference,
-    disturbance: DisturbanceSignal,
     method: Method,
     dt: f64,
     n_steps: u64,
@@ -83,9 +83,7 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
     fn new(s: &Scenario, l: &LoopConfig, observer: O, controller: C, n_steps: u64, record: bool) -> Self {
         let plant = Plant { nominal: Nominal::new(&s.plant.nominal), mu: s.plant.model_error };
         let sys = ClosedLoop::new(plant, observer, controller);
-        let reference = s.reference.clone();
-        let disturbance = DisturbanceSignal::new(&s.disturbance);
-        let exo0 = Exo { reference: reference.sample(0.0), tau_do: disturbance.at(0.0) };
+        let exo0 = Exo { reference: s.reference.sample(0.0), tau_do: DisturbanceSignal::new(&s.disturbance).at(0.0) };
         let x = sys.initial_state(&V3::from(s.initial.eta), &V3::from(s.initial.nu), &exo0);
         let has_estimate = sys.observer.has_estimate();
         let head = LoopHead {
@@ -100,8 +98,6 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
         };
         let mut run = Self {
             id: l.id.clone(),
-            reference,
-            disturbance,
             method: s.integrator.method,
             dt: s.integrator.dt,
             n_steps,
@@ -135,10 +131,6 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
             v.extend(group);
         }
         v
-    }
-
-    fn exo_at(&self, t: f64) -> Exo {
-        Exo { reference: self.reference.sample(t), tau_do: self.disturbance.at(t) }
     }
 
     /// Evaluates at `(t_k, x_k)` into `self.k1`, samples the controller if due, and records
@@ -215,31 +207,29 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
     /// One step from `(t_k, x_k)`, whose first-stage derivative was computed (and its signals
     /// recorded) when the run reached `t_k`. Ends by evaluating at `t_{k+1}`, so what is
     /// recorded always reaches the current time, and that evaluation is the next step's first
-    /// stage.
-    fn step_once(&mut self) {
+    /// stage. `mid` and `end` are the signals at `t_k + dt/2` and `t_{k+1}`.
+    fn step_once(&mut self, [mid, end]: &ExoPair) {
         let k = self.k;
         let held = self.held;
         let dt = self.dt;
         let t1 = (k + 1) as f64 * dt;
-        let end = self.exo_at(t1);
         let x1 = match self.method {
             Method::Rk4 => {
-                let mid = self.exo_at((k as f64 + 0.5) * dt);
                 let sys = &self.sys;
                 rk4(&self.x, &self.k1, dt, |stage, xs| {
-                    let e = if stage == Stage::Mid { &mid } else { &end };
+                    let e = if stage == Stage::Mid { mid } else { end };
                     sys.derivative(e, xs, held.as_ref())
                 })
             }
             Method::Euler => euler(&self.x, &self.k1, dt),
         };
-        if let Some(cause) = self.divergence(&x1, &end) {
+        if let Some(cause) = self.divergence(&x1, end) {
             self.status = Status::Diverged { t: t1, cause };
             return;
         }
         self.x = x1;
         self.k = k + 1;
-        if self.observe(self.k, &end) && self.k == self.n_steps {
+        if self.observe(self.k, end) && self.k == self.n_steps {
             self.status = Status::Finished;
         }
     }
@@ -250,12 +240,12 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> LoopRun for Run<O
         &self.id
     }
 
-    fn advance(&mut self, n: u64) {
-        for _ in 0..n {
+    fn advance(&mut self, exo: &[ExoPair]) {
+        for pair in exo {
             if !self.status.is_running() {
                 break;
             }
-            self.step_once();
+            self.step_once(pair);
         }
     }
 
@@ -337,6 +327,7 @@ pub struct Simulation {
     loops: Vec<Box<dyn LoopRun>>,
     n_steps: u64,
     warnings: Vec<ConfigWarning>,
+    exo: ExoSource,
 }
 
 impl Simulation {
@@ -346,19 +337,44 @@ impl Simulation {
     }
 
     pub fn with_options(scenario: Scenario, opts: SimOptions) -> Result<Self, ConfigError> {
+        Self::with_exo(scenario, opts, None)
+    }
+
+    /// Like [`Simulation::with_options`], taking the reference and disturbance from a shared
+    /// [`ExoTable`] when it [fits](ExoTable::fits) the scenario (sweeps share one between grid
+    /// points); the numbers are the same either way.
+    pub fn with_exo(
+        scenario: Scenario,
+        opts: SimOptions,
+        table: Option<std::sync::Arc<ExoTable>>,
+    ) -> Result<Self, ConfigError> {
         let report = validate(&scenario);
         if let Some(e) = report.errors.into_iter().next() {
             return Err(e);
         }
         let n_steps = scenario.integrator.steps() as u64;
         let loops = scenario.loops.iter().map(|l| build_loop(&scenario, l, n_steps, opts.record)).collect();
-        Ok(Self { scenario, loops, n_steps, warnings: report.warnings })
+        let exo = ExoSource::new(&scenario, table);
+        Ok(Self { scenario, loops, n_steps, warnings: report.warnings, exo })
     }
 
     /// Advances every running loop by up to `n` steps.
     pub fn step(&mut self, n: u64) -> Status {
-        for l in &mut self.loops {
-            l.advance(n);
+        let mut left = n;
+        while left > 0 {
+            // Running loops are all at the same step: they start together and only stop.
+            let Some(k) = self.loops.iter().filter(|l| l.status().is_running()).map(|l| l.steps_done()).min() else {
+                break;
+            };
+            let c = left.min(CHUNK).min(self.n_steps - k);
+            if c == 0 {
+                break;
+            }
+            let pairs = self.exo.chunk(k, c);
+            for l in self.loops.iter_mut().filter(|l| l.status().is_running()) {
+                l.advance(pairs);
+            }
+            left -= c;
         }
         self.status()
     }
