@@ -1,6 +1,7 @@
 // Benchmark of the wasm build beside the native one: ns per RK4 step for each of the paper's
 // three loops (case 1, 1e5 steps, metrics only, best of N), and the .wasm sizes.
-//   node tests/node/bench.mjs [reps]        (make bench-wasm)
+//   node tests/node/bench.mjs [reps]              (make bench-wasm)
+//   node tests/node/bench.mjs [reps] --wasm-json  (wasm only, one JSON line; scripts/bench.py)
 import { execFileSync } from 'node:child_process';
 import { readFileSync, existsSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
@@ -9,35 +10,43 @@ import { cpus } from 'node:os';
 import { rov, ROOT } from './helpers.mjs';
 
 const reps = Number(process.argv[2] ?? 7);
+const wasmOnly = process.argv.includes('--wasm-json');
 
-for (const rel of ['www/pkg/rov_sim_bg.wasm', 'tests/node/pkg/rov_sim_bg.wasm']) {
-  const p = join(ROOT, rel);
-  if (!existsSync(p)) continue;
-  const raw = readFileSync(p);
-  const gz = gzipSync(raw, { level: 9 });
-  console.log(`${rel}: ${raw.length} bytes raw (${(raw.length / 1024).toFixed(0)} KiB), ${gz.length} bytes gzip -9 (${(gz.length / 1024).toFixed(0)} KiB)`);
-}
-
-console.log('native: cargo bench --bench step …');
-const out = execFileSync('cargo', ['bench', '--quiet', '--bench', 'step'], { cwd: ROOT, encoding: 'utf8', env: { ...process.env, BENCH_REPS: String(reps) } });
-const native = JSON.parse(out.split('\n').find((l) => l.startsWith('json: ')).slice(6));
-
-const base = rov.preset('case1');
-const rows = [];
-for (const l of base.loops) {
-  const s = structuredClone(base);
-  s.loops = [l];
-  let best = Infinity;
-  for (let i = 0; i < reps; i++) {
-    const sim = rov.Simulation.metricsOnly(s);
-    sim.run();
-    best = Math.min(best, (sim.elapsedMs * 1e6) / sim.totalSteps);
-    sim.free();
+function wasmNsPerStep() {
+  const base = rov.preset('case1');
+  const res = {};
+  for (const l of base.loops) {
+    const s = structuredClone(base);
+    s.loops = [l];
+    let best = Infinity;
+    for (let i = 0; i < reps; i++) {
+      const sim = rov.Simulation.metricsOnly(s);
+      sim.run();
+      best = Math.min(best, (sim.elapsedMs * 1e6) / sim.totalSteps);
+      sim.free();
+    }
+    res[l.id] = Number(best.toFixed(1));
   }
-  rows.push({ id: l.id, native: native[l.id], wasm: best });
+  return res;
 }
-console.log(`\nns per RK4 step, case 1, best of ${reps}; ${cpus()[0].model}, Node ${process.version}`);
-console.log('loop                native   wasm (Node)   wasm/native');
-for (const r of rows) {
-  console.log(`${r.id.padEnd(18)} ${r.native.toFixed(1).padStart(7)}   ${r.wasm.toFixed(1).padStart(11)}   ${(r.wasm / r.native).toFixed(2).padStart(11)}`);
+
+if (wasmOnly) {
+  console.log(`json: ${JSON.stringify(wasmNsPerStep())}`);
+} else {
+  for (const rel of ['www/pkg/rov_sim_bg.wasm', 'tests/node/pkg/rov_sim_bg.wasm']) {
+    const p = join(ROOT, rel);
+    if (!existsSync(p)) continue;
+    const raw = readFileSync(p);
+    const gz = gzipSync(raw, { level: 9 });
+    console.log(`${rel}: ${raw.length} bytes raw (${(raw.length / 1024).toFixed(0)} KiB), ${gz.length} bytes gzip -9 (${(gz.length / 1024).toFixed(0)} KiB)`);
+  }
+  console.log('native: cargo bench --bench step …');
+  const out = execFileSync('cargo', ['bench', '--quiet', '--bench', 'step'], { cwd: ROOT, encoding: 'utf8', env: { ...process.env, BENCH_REPS: String(reps) } });
+  const native = JSON.parse(out.split('\n').find((l) => l.startsWith('json: ')).slice(6));
+  const wasm = wasmNsPerStep();
+  console.log(`\nns per RK4 step, case 1, best of ${reps}; ${cpus()[0].model}, Node ${process.version}`);
+  console.log('loop                native   wasm (Node)   wasm/native');
+  for (const id of Object.keys(wasm)) {
+    console.log(`${id.padEnd(18)} ${native[id].toFixed(1).padStart(7)}   ${wasm[id].toFixed(1).padStart(11)}   ${(wasm[id] / native[id]).toFixed(2).padStart(11)}`);
+  }
 }
