@@ -6,7 +6,7 @@ PORT ?= 8080
 CARGO ?= cargo
 NPM_CI = npm ci --no-audit --no-fund --prefix www
 
-.PHONY: play site wasm-web wasm-node test test-native test-node test-browser bench bench-wasm compare clean
+.PHONY: play site wasm-web wasm-node test test-native test-node test-browser bench bench-wasm bench-map repro-wasm compare clean
 
 play: site
 	node www/serve.mjs www/dist $(PORT)
@@ -39,11 +39,24 @@ test-browser: site
 	$(CARGO) build --release
 	node --test tests/browser/
 
-bench:
-	$(CARGO) bench --bench step
+# ns per RK4 step of the C reference (benches/c), native and wasm in Node, against issue 10's
+# goals, the module sizes, and the C/Rust cross-check (scripts/bench.py).
+bench: wasm-node
+	python3 scripts/bench.py
 
+# wasm in Node beside native, and the module sizes.
 bench-wasm: wasm-node wasm-web
 	node tests/node/bench.mjs
+	python3 scripts/wasm.py --sizes
+
+# Wall time of the default robustness map (docs/default-map.json) on all cores.
+bench-map:
+	$(CARGO) bench --bench sweep
+
+# Builds the wasm module from two copies of the repository at different paths and compares
+# their sha256 (two full wasm builds: several minutes).
+repro-wasm:
+	python3 scripts/repro_wasm.py
 
 compare:
 	$(CARGO) run --release -- compare --case 1

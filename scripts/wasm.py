@@ -66,11 +66,27 @@ def wasm_opt():
     return ROOT / "www" / "node_modules" / ".bin" / "wasm-opt"
 
 
+def reproducible_env():
+    """The environment for a wasm build whose bytes do not depend on where the repository or
+    CARGO_HOME lie: panic locations embed source paths, so the repository root and CARGO_HOME
+    are remapped to fixed names. Only for the wasm32 target (native builds are untouched);
+    cargo ignores it if RUSTFLAGS or CARGO_ENCODED_RUSTFLAGS is set, so those are refused."""
+    for var in ("RUSTFLAGS", "CARGO_ENCODED_RUSTFLAGS"):
+        if os.environ.get(var):
+            sys.exit(f"{var} is set: it would replace the path remapping that makes the wasm build reproducible; unset it")
+    cargo_home = Path(os.environ.get("CARGO_HOME", Path.home() / ".cargo")).resolve()
+    flags = [f"--remap-path-prefix={ROOT}=/rov-sim", f"--remap-path-prefix={cargo_home}=/cargo"]
+    for p in (ROOT, cargo_home):
+        if " " in str(p):
+            sys.exit(f"{p} contains a space, which target rustflags cannot carry; build from a path without one")
+    return {**os.environ, "CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS": " ".join(flags)}
+
+
 def build(target):
     out = ROOT / target["out-dir"]
     cmd = ["wasm-pack", "build", "--target", target["name"], "--out-dir", out, "--no-pack"]
     cmd += ["--release" if CFG["build"].get("profile", "release") == "release" else "--dev"]
-    run(cmd + ["--"] + CFG["build"].get("cargo-args", []), cwd=ROOT)
+    run(cmd + ["--"] + CFG["build"].get("cargo-args", []), cwd=ROOT, env=reproducible_env())
     wasm = next(out.glob("*_bg.wasm"))
     opt = CFG.get("wasm-opt", {})
     if opt.get("enabled", True):
