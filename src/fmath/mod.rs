@@ -54,8 +54,11 @@ const LN2_LO: f64 = 1.9082149292705877e-10;
 #[inline(always)]
 fn exp_parts(x: f64) -> (f64, f64) {
     let z = INV_LN2_N * x;
-    let kd = (z + SHIFT) - SHIFT;
-    let n = kd as i64;
+    // n = round(z): the low mantissa bits of z + SHIFT hold it (two's complement), which
+    // spares a float-to-integer conversion on the critical path.
+    let shifted = z + SHIFT;
+    let kd = shifted - SHIFT;
+    let n = shifted.to_bits().wrapping_sub(SHIFT.to_bits()) as i64;
     // x − kd·ln2/128: the first difference is exact (kd·LN2_HI_N is exact and close to x).
     let r = (x - kd * LN2_HI_N) - kd * LN2_LO_N;
     let i = (n & 127) as usize;
@@ -156,7 +159,9 @@ const TANH_C: [f64; 12] = [
 ];
 
 /// `tanh x` with one table exponential; `libm::tanh` for `|x| ≥ 22` (where it is ±1) and NaN.
-#[inline]
+/// Always inlined: the controllers call it on three independent components, whose chains
+/// then overlap.
+#[inline(always)]
 pub fn tanh(x: f64) -> f64 {
     let a = x.abs();
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -172,13 +177,23 @@ pub fn tanh(x: f64) -> f64 {
         let t = expm1_fast(2.0 * a);
         t / (t + 2.0)
     } else {
-        // Taylor series x + Σ c_k x^(2k+1) to x^25: the terms fall by (x/(π/2))² ≤ 0.0265
-        // each, so the remainder is below 2^-62 relative for x ≤ ln(5/3)/2.
+        // Taylor series x + x·z·p(z), z = x², p = Σ c_k z^(k−1). The terms fall by
+        // (x/(π/2))² each: ≤ 0.0265 for x ≤ ln(5/3)/2, where 12 terms (to x^25) leave a
+        // remainder below 2^-62 relative; ≤ 4e-4 for x < 1/32, where 6 terms (to x^13)
+        // leave one below 2^-58 relative (0.03 ulp). Estrin's scheme keeps the dependency
+        // chain short; its rounding only touches the tail x·z·p (≤ x/30), not x.
         let z = a * a;
-        let mut p = TANH_C[11];
-        for c in TANH_C[..11].iter().rev() {
-            p = *c + z * p;
-        }
+        let z2 = z * z;
+        let c = &TANH_C;
+        let p = if a < 0.03125 {
+            (c[0] + c[1] * z) + z2 * ((c[2] + c[3] * z) + z2 * (c[4] + c[5] * z))
+        } else {
+            let z4 = z2 * z2;
+            let q0 = (c[0] + c[1] * z) + z2 * (c[2] + c[3] * z);
+            let q1 = (c[4] + c[5] * z) + z2 * (c[6] + c[7] * z);
+            let q2 = (c[8] + c[9] * z) + z2 * (c[10] + c[11] * z);
+            q0 + z4 * (q1 + z4 * q2)
+        };
         a + (a * z) * p
     };
     if x.is_sign_negative() {

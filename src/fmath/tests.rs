@@ -232,7 +232,10 @@ fn ln_is_within_0_52_ulp() {
 
 #[test]
 fn tanh_is_no_worse_than_libm() {
-    let ranges = [(-22.0, 22.0), (-3.0, 3.0), (0.1, 0.6), (-1e-3, 1e-3), (-1e-300, 1e-300)];
+    // The controllers' s2 and s3 are mostly below 1e-2 in steady state and reach a few
+    // units in transients; (0.02, 0.04) straddles the switch between the short and long
+    // series, (0.1, 0.6) the switches between the series and the two exponential forms.
+    let ranges = [(-22.0, 22.0), (-3.0, 3.0), (0.1, 0.6), (0.02, 0.04), (-1e-3, 1e-3), (-1e-300, 1e-300)];
     for (k, (lo, hi)) in ranges.into_iter().enumerate() {
         let (wf, wg, at) = worst(samples(lo, hi, 200_000, 11 + k as u64), tanh, libm::tanh, dd_tanh);
         assert!(wf <= 2.0 && wf <= wg.max(0.52), "tanh on [{lo}, {hi}]: {wf} ulp at {at}, libm {wg}");
