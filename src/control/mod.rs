@@ -81,7 +81,7 @@ impl ControllerConfig {
 }
 
 /// `tanh` element-wise, with [`crate::fmath`] (deterministic: native and wasm agree bit for bit).
-#[inline(always)]
+#[inline]
 pub(crate) fn tanh3(v: &V3) -> V3 {
     V3::new(fmath::tanh(v.x), fmath::tanh(v.y), fmath::tanh(v.z))
 }

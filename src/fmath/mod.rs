@@ -159,9 +159,7 @@ const TANH_C: [f64; 12] = [
 ];
 
 /// `tanh x` with one table exponential; `libm::tanh` for `|x| ≥ 22` (where it is ±1) and NaN.
-/// Always inlined: the controllers call it on three independent components, whose chains
-/// then overlap.
-#[inline(always)]
+#[inline]
 pub fn tanh(x: f64) -> f64 {
     let a = x.abs();
     #[allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -131,7 +131,7 @@ fn rem_pio2(x: f64, ix: u32) -> (i32, f64, f64) {
 }
 
 /// `(sin x, cos x)`, the same bits as `libm::sincos`.
-#[inline(always)]
+#[inline]
 pub fn sincos(x: f64) -> (f64, f64) {
     let ix = (x.to_bits() >> 32) as u32 & 0x7fff_ffff;
     if ix <= 0x3fe921fb {
