@@ -3,7 +3,7 @@
 package in Node, side by side, against issue 10's goals; then the module sizes and a
 cross-check of the C and Rust numbers.  `make bench` runs it.
 
-    python3 scripts/bench.py [reps]        (default 7; best of reps for each figure)
+    python3 scripts/bench.py [reps]        (default 7 rounds; best of them for each figure)
 
 Needs gcc, cargo and node; builds what it runs (the C reference with
 `gcc -std=c99 -O3 -march=x86-64`, no -ffast-math; `cargo bench --bench step`; the Node wasm
@@ -48,21 +48,39 @@ def cpu_model():
     return platform.processor() or "unknown CPU"
 
 
+C_EXE = ROOT / "target" / "bench-c" / "rov_case1"
+
+
 def c_reference():
-    exe = ROOT / "target" / "bench-c" / "rov_case1"
-    exe.parent.mkdir(parents=True, exist_ok=True)
-    sh(["gcc", "-std=c99", "-O3", "-march=x86-64", "-o", str(exe), "benches/c/rov_case1.c", "-lm"])
-    return {d["id"]: d for d in map(json.loads, sh([str(exe), str(REPS)]).splitlines())}
+    return {d["id"]: d for d in map(json.loads, sh([str(C_EXE), "1"]).splitlines())}
 
 
 def native():
-    out = sh(["cargo", "bench", "--quiet", "--bench", "step"], env={**os.environ, "BENCH_REPS": str(REPS)})
+    out = sh(["cargo", "bench", "--quiet", "--bench", "step"], env={**os.environ, "BENCH_REPS": "1"})
     return json.loads(next(l for l in out.splitlines() if l.startswith("json: "))[6:])
 
 
 def wasm():
-    out = sh(["node", "tests/node/bench.mjs", str(REPS), "--wasm-json"])
+    out = sh(["node", "tests/node/bench.mjs", "1", "--wasm-json"])
     return json.loads(next(l for l in out.splitlines() if l.startswith("json: "))[6:])
+
+
+def measure():
+    """Best of REPS rounds; each round runs C, native and wasm once, one after the other, so
+    that all three see the same machine load (which matters on a shared machine)."""
+    C_EXE.parent.mkdir(parents=True, exist_ok=True)
+    sh(["gcc", "-std=c99", "-O3", "-march=x86-64", "-o", str(C_EXE), "benches/c/rov_case1.c", "-lm"])
+    sh(["cargo", "bench", "--quiet", "--bench", "step", "--no-run"])
+    c, n, w = None, {}, {}
+    for _ in range(REPS):
+        ci, ni, wi = c_reference(), native(), wasm()
+        if c is None:
+            c = ci
+        for lid in ci:
+            c[lid]["ns_per_step"] = min(c[lid]["ns_per_step"], ci[lid]["ns_per_step"])
+            n[lid] = min(n.get(lid, float("inf")), ni[lid])
+            w[lid] = min(w.get(lid, float("inf")), wi[lid])
+    return c, n, w
 
 
 def rust_metrics():
@@ -110,10 +128,8 @@ def cross_check(c, r):
 
 def main():
     node = sh(["node", "--version"]).strip()
-    print(f"ns per RK4 step, case 1, one loop at a time, 1e5 steps, metrics only, best of {REPS}")
-    c = c_reference()
-    n = native()
-    w = wasm()
+    print(f"ns per RK4 step, case 1, one loop at a time, 1e5 steps, metrics only, best of {REPS} interleaved rounds")
+    c, n, w = measure()
     print(f"{cpu_model()}, {os.cpu_count()} cores; gcc -O3 -march=x86-64 (glibc libm); Node {node}")
     print(f"load average {os.getloadavg()[0]:.2f} at the end (figures are unreliable above ~0.5 per core)")
     print("loop                    C   native   wasm   native/C (goal ≤ 0.5)   wasm/C (goal ≤ 0.75)")
