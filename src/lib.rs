@@ -14,14 +14,16 @@
 //! Modules, from the ground up: [`model`] (eq 1–4), [`reference`] (eq 28), [`disturbance`]
 //! (eq 29), [`observer`] (eq 5–7, 30), [`control`] (eq 14–24, 31), [`sim`] (closed loop,
 //! integrators, recorder, step/run API), [`metrics`], [`config`] and [`validate`] (scenarios and
-//! presets), [`claims`] (the paper's five claims, checked), [`sweep`] (parameter maps),
-//! [`report`] (text and file output).
+//! presets), [`claims`] (the paper's five claims, checked), [`config_path`] (naming parameters),
+//! [`sweep`] (parameter maps), [`tune`] (equal-effort gain tuning), [`report`] (text and file
+//! output).
 
 // Per-DOF loops index several parallel arrays (gains, units, names) by the same i.
 #![allow(clippy::needless_range_loop)]
 
 pub mod claims;
 pub mod config;
+pub mod config_path;
 pub mod control;
 pub mod disturbance;
 pub mod metrics;
@@ -32,6 +34,7 @@ pub mod reference;
 pub mod report;
 pub mod sim;
 pub mod sweep;
+pub mod tune;
 pub mod validate;
 #[cfg(feature = "wasm")]
 pub mod wasm;

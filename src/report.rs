@@ -105,7 +105,14 @@ pub fn claims_text(r: &ClaimsReport) -> String {
         "Claims of the paper (SPEC 6): claims 1–4 on case {}, claim 5 compares case 2 with case 1; compensation reading: {:?}",
         r.case, r.compensation
     );
-    for c in &r.claims {
+    out.push_str(&claims_list_text(&r.claims));
+    out
+}
+
+/// Each claim, its checks, criteria and figures.
+pub fn claims_list_text(claims: &[crate::claims::Claim]) -> String {
+    let mut out = String::new();
+    for c in claims {
         let _ = writeln!(out, "\nclaim {} {}: {}", c.number, if c.pass { "HOLDS" } else { "FAILS" }, c.statement);
         for k in &c.checks {
             let mark = match k.pass {
@@ -128,6 +135,105 @@ pub fn claims_text(r: &ClaimsReport) -> String {
                 .collect();
             for chunk in figs.chunks(2) {
                 let _ = writeln!(out, "         {}", chunk.join("; "));
+            }
+        }
+    }
+    out
+}
+
+/// A tuning study as text: per loop its given and tuned objective, effort, errors and gains,
+/// then the claims with the given and the tuned gains.
+pub fn tune_table(r: &crate::tune::TuneReport) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Tuning: minimise {} ({}) at ∫‖τ‖² dt ≤ {} × {} N²·s = {} N²·s (loop {} at its given gains), seed {}\n",
+        r.objective.name(),
+        r.objective_unit,
+        r.budget.factor,
+        num(Some(r.budget.reference_energy)),
+        num(Some(r.budget.energy)),
+        r.budget.reference_loop,
+        r.seed
+    );
+    let _ = writeln!(
+        out,
+        "{:<18} {:<6} {:>11} {:>11} {:>10} {:>10} {:>10}  {:>5}  found",
+        "loop", "gains", "objective", "∫‖τ‖² dt", "max|e_x|", "max|e_y|", "max|e_ψ|", "evals"
+    );
+    for l in &r.loops {
+        for (label, p) in [("given", Some(&l.given)), ("tuned", l.tuned.as_ref())] {
+            let Some(p) = p else {
+                let _ = writeln!(out, "{:<18} {:<6} none feasible", l.id, label);
+                continue;
+            };
+            let e = p.metrics.as_ref().and_then(|m| m.max_abs_error_ss);
+            let _ = writeln!(
+                out,
+                "{:<18} {:<6} {:>11} {:>11} {:>10} {:>10} {:>10}  {:>5}  {}{}",
+                if label == "given" { l.id.as_str() } else { "" },
+                label,
+                num(p.objective),
+                num(p.energy),
+                num(e.map(|e| e[0])),
+                num(e.map(|e| e[1])),
+                num(e.map(|e| e[2])),
+                if label == "given" { l.evaluations.to_string() } else { String::new() },
+                if label == "tuned" { format!("#{}", p.evaluation) } else { String::new() },
+                if p.feasible { "" } else { " (infeasible)" }
+            );
+        }
+        if let Some(t) = &l.tuned {
+            let given = serde_json::to_value(&l.given.gains).unwrap_or_default();
+            let tuned = serde_json::to_value(&t.gains).unwrap_or_default();
+            let show = |v: &serde_json::Value, path: &str| -> String {
+                let mut v = v.clone();
+                let leaves: Vec<f64> = crate::config_path::number_leaves(&mut v, path, "")
+                    .map(|ls| ls.into_iter().filter_map(|(_, x)| x.as_f64()).collect())
+                    .unwrap_or_default();
+                if leaves.windows(2).all(|w| w[0] == w[1]) {
+                    leaves.first().map_or("—".into(), |x| num(Some(*x)))
+                } else {
+                    format!("[{}]", leaves.iter().map(|x| num(Some(*x))).collect::<Vec<_>>().join(", "))
+                }
+            };
+            let changes: Vec<String> = l
+                .parameters
+                .iter()
+                .map(|p| format!("{} {} → {}", p.path, show(&given, &p.path), show(&tuned, &p.path)))
+                .collect();
+            for chunk in changes.chunks(3) {
+                let _ = writeln!(out, "{:<25} {}", "", chunk.join(", "));
+            }
+        }
+        if let Some(m) = &l.infeasible {
+            let _ = writeln!(out, "{:<25} {m}", "");
+        }
+    }
+    if let Some(c) = &r.claims {
+        {
+            let _ = writeln!(
+                out,
+                "\nClaims (SPEC 6), claims 1–4 on case {}, claim 5 with the same gains in case {}:",
+                c.case,
+                3 - c.case
+            );
+            let verdict = |v: &Option<Vec<crate::claims::Claim>>, n: u8| {
+                v.as_ref().and_then(|v| v.iter().find(|c| c.number == n)).map_or("—", |c| {
+                    if c.pass {
+                        "HOLDS"
+                    } else {
+                        "FAILS"
+                    }
+                })
+            };
+            let _ = writeln!(out, "{:<8} {:<12} {:<12}", "claim", "given gains", "tuned gains");
+            for n in 1..=5 {
+                let _ = writeln!(out, "{:<8} {:<12} {:<12}", n, verdict(&c.given, n), verdict(&c.tuned, n));
+            }
+            if let Some(t) = &c.tuned {
+                let _ = write!(out, "\nWith the tuned gains:");
+                out.push_str(&claims_list_text(t));
             }
         }
     }

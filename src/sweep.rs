@@ -11,6 +11,7 @@
 //! = 4` means `k2 = 4 I`. `[*]` applies to every element of a list (every loop that has the field).
 
 use crate::config::{self, ConfigError, Scenario};
+use crate::config_path::set_path;
 use crate::metrics::LoopMetrics;
 use crate::{SimOptions, Simulation, Status};
 use serde::{Deserialize, Serialize};
@@ -202,65 +203,6 @@ pub struct Sweep {
 
 fn err(path: impl Into<String>, message: impl Into<String>) -> ConfigError {
     ConfigError { path: path.into(), message: message.into() }
-}
-
-/// Sets `value` at `path` in `node`; returns how many numbers were set.
-fn set_path(node: &mut Value, path: &str, value: f64) -> Result<usize, String> {
-    let (head, rest) = match path.find('.') {
-        Some(i) => (&path[..i], Some(&path[i + 1..])),
-        None => (path, None),
-    };
-    let (name, index) = match head.find('[') {
-        Some(i) if head.ends_with(']') => (&head[..i], Some(&head[i + 1..head.len() - 1])),
-        Some(_) => return Err(format!("bad path segment {head:?}")),
-        None => (head, None),
-    };
-    let obj = node.as_object_mut().ok_or_else(|| format!("{name:?} is not inside an object"))?;
-    let keys: Vec<String> = obj.keys().cloned().collect();
-    let child = obj.get_mut(name).ok_or_else(|| format!("no field {name:?} here; fields: {}", keys.join(", ")))?;
-    let mut targets: Vec<&mut Value> = match index {
-        None => vec![child],
-        Some(idx) => {
-            let arr = child.as_array_mut().ok_or_else(|| format!("{name:?} is not a list"))?;
-            if idx == "*" {
-                arr.iter_mut().collect()
-            } else {
-                let i: usize = idx.parse().map_err(|_| format!("bad index {idx:?} in {head:?}"))?;
-                let n = arr.len();
-                vec![arr.get_mut(i).ok_or_else(|| format!("{name}[{i}] is out of range: it has {n} elements"))?]
-            }
-        }
-    };
-    let mut set = 0;
-    let mut last_err = None;
-    for t in targets.iter_mut() {
-        match rest {
-            Some(r) => match set_path(t, r, value) {
-                Ok(n) => set += n,
-                Err(e) => last_err = Some(e),
-            },
-            None => {
-                let num = serde_json::Number::from_f64(value).ok_or("value must be finite")?;
-                match t {
-                    Value::Number(_) => {
-                        **t = Value::Number(num);
-                        set += 1;
-                    }
-                    Value::Array(a) if !a.is_empty() && a.iter().all(Value::is_number) => {
-                        for x in a.iter_mut() {
-                            *x = Value::Number(num.clone());
-                        }
-                        set += a.len();
-                    }
-                    _ => return Err(format!("{head:?} is not a number or a list of numbers")),
-                }
-            }
-        }
-    }
-    if set == 0 {
-        return Err(last_err.unwrap_or_else(|| format!("{head:?} matched nothing")));
-    }
-    Ok(set)
 }
 
 impl Sweep {

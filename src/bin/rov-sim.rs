@@ -1,5 +1,6 @@
 //! `rov-sim`: the command-line face of the core. Parses arguments, calls the library, prints.
-//! Exit codes: 0 done, 1 I/O error, 2 bad input, 3 a loop diverged (results still written).
+//! Exit codes: 0 done, 1 I/O error, 2 bad input, 3 a loop diverged (results still written),
+//! 4 `tune` found no feasible gains for some loop (results still written, saying so).
 
 use clap::{Parser, Subcommand, ValueEnum};
 use rov_sim::claims;
@@ -7,6 +8,7 @@ use rov_sim::config::{self, Scenario};
 use rov_sim::control::Compensation;
 use rov_sim::report;
 use rov_sim::sweep;
+use rov_sim::tune;
 use rov_sim::{SimOptions, Simulation, Status};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -86,11 +88,108 @@ enum Command {
         #[arg(required = true)]
         shards: Vec<PathBuf>,
     },
+    /// Tune every loop's gains to one objective at equal effort; write DIR/tuned.json (the
+    /// scenario with the tuned gains) and DIR/tune.json (the study and the claims re-checked).
+    Tune {
+        /// Base scenario: a preset name (case1, case2, figure_eight, line) or a scenario file.
+        #[arg(long)]
+        base: Option<String>,
+        /// Output directory (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// Tune spec JSON (base, objective, budget, evaluations, seed, particles, tolerance,
+        /// gains); the options below override its fields.
+        #[arg(long)]
+        spec: Option<PathBuf>,
+        /// What to minimise: itae (default), iae or ss_max.
+        #[arg(long, value_enum)]
+        objective: Option<ObjectiveArg>,
+        /// Effort budget F: ∫‖τ‖²dt ≤ F × that of the base's first loop (default 1).
+        #[arg(long)]
+        budget: Option<f64>,
+        /// Evaluations per loop (default 200).
+        #[arg(long)]
+        evals: Option<u32>,
+        /// Seed of the search (default 0).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Worker threads (default: all cores); the results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Print a preset scenario as JSON, for editing.
     Preset {
         /// One of: case1, case2, figure_eight, line.
         name: String,
     },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ObjectiveArg {
+    Itae,
+    Iae,
+    SsMax,
+}
+
+impl ObjectiveArg {
+    fn name(self) -> &'static str {
+        match self {
+            ObjectiveArg::Itae => "itae",
+            ObjectiveArg::Iae => "iae",
+            ObjectiveArg::SsMax => "ss_max",
+        }
+    }
+}
+
+/// The tune spec: the spec file (if any) with the command line's options over it, parsed by
+/// the core so that every error names its field.
+fn tune_spec(
+    spec: Option<&std::path::Path>,
+    base: Option<&str>,
+    objective: Option<ObjectiveArg>,
+    budget: Option<f64>,
+    evals: Option<u32>,
+    seed: Option<u64>,
+) -> Result<tune::TuneSpec, String> {
+    use serde_json::{json, Value};
+    let mut v = match spec {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+            serde_json::from_str::<Value>(&text).map_err(|e| format!("{}: {e}", p.display()))?
+        }
+        None => json!({}),
+    };
+    let Some(obj) = v.as_object_mut() else { return Err("the tune spec must be a JSON object".into()) };
+    if let Some(b) = base {
+        let value = if Scenario::preset(b).is_some() {
+            json!(b)
+        } else {
+            let text =
+                std::fs::read_to_string(b).map_err(|e| format!("--base {b}: not a preset, and cannot read it: {e}"))?;
+            serde_json::from_str::<Value>(&text).map_err(|e| format!("--base {b}: {e}"))?
+        };
+        obj.insert("base".into(), value);
+    }
+    if !obj.contains_key("base") {
+        return Err("--base: give a preset name or a scenario file (or \"base\" in --spec)".into());
+    }
+    if let Some(o) = objective {
+        obj.insert("objective".into(), json!(o.name()));
+    }
+    if let Some(b) = budget {
+        obj.insert("budget".into(), serde_json::Number::from_f64(b).map_or(json!(b.to_string()), Value::Number));
+    }
+    if let Some(n) = evals {
+        obj.insert("evaluations".into(), json!(n));
+    }
+    if let Some(s) = seed {
+        obj.insert("seed".into(), json!(s));
+    }
+    let from = spec.map_or("tune".to_string(), |p| p.display().to_string());
+    tune::spec_from_value(v).map_err(|e| format!("{from}: {e}"))
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
@@ -244,6 +343,55 @@ fn main() -> ExitCode {
                 }
                 Err(e) => bad_input(e),
             }
+        }
+        Command::Tune { base, out, spec, objective, budget, evals, seed, threads, quiet } => {
+            let spec = match tune_spec(spec.as_deref(), base.as_deref(), objective, budget, evals, seed) {
+                Ok(s) => s,
+                Err(e) => return bad_input(e),
+            };
+            if let Some(n) = threads {
+                if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+                    return bad_input(format!("--threads: {e}"));
+                }
+            }
+            let total = match tune::Tuner::new(spec.clone()) {
+                Ok(t) => t.max_jobs(),
+                Err(e) => return bad_input(format!("tune spec: {e}")),
+            };
+            let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(total) };
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {per_sec}, eta {eta}")
+                    .expect("valid template"),
+            );
+            let t0 = std::time::Instant::now();
+            let result = tune::run_parallel(spec, || bar.inc(1)).and_then(|t| t.files().map(|f| (t, f)));
+            bar.finish_and_clear();
+            let (tuner, files) = match result {
+                Ok(r) => r,
+                Err(e) => return bad_input(format!("tune: {e}")),
+            };
+            let written = rov_sim::output::OutputDir::open(&out).and_then(|mut dir| {
+                dir.stage("tuned.json", |w| w.write_all(files.tuned_json.as_bytes()))?;
+                dir.stage("tune.json", |w| w.write_all(files.tune_json.as_bytes()))?;
+                dir.commit("tune.json")
+            });
+            match written {
+                Ok(paths) => paths.iter().for_each(|p| println!("wrote {}", p.display())),
+                Err(e) => {
+                    eprintln!("rov-sim: writing {}: {e}", out.display());
+                    return ExitCode::from(1);
+                }
+            }
+            let (report, _) = tuner.report().expect("files were made from it");
+            print!("{}", report::tune_table(&report));
+            eprintln!("rov-sim: tuned {} loops in {:.2} s", report.loops.len(), t0.elapsed().as_secs_f64());
+            for n in &report.notes {
+                eprintln!("rov-sim: note: {n}");
+            }
+            if report.loops.iter().any(|l| l.tuned.is_none()) {
+                return ExitCode::from(4);
+            }
+            ExitCode::SUCCESS
         }
         Command::Preset { name } => match Scenario::preset(&name) {
             Some(s) => {
