@@ -105,7 +105,7 @@ enum Command {
         #[arg(long, value_enum)]
         objective: Option<ObjectiveArg>,
         /// Effort budget F: ∫‖τ‖²dt ≤ F × that of the base's first loop (default 1).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         budget: Option<f64>,
         /// Evaluations per loop (default 200).
         #[arg(long)]
@@ -144,8 +144,8 @@ impl ObjectiveArg {
     }
 }
 
-/// The tune spec: the spec file (if any) with the command line's options over it, parsed by
-/// the core so that every error names its field.
+/// The tune spec: the spec file (if any) with the command line's options over it, parsed and
+/// checked by the core so that every error names its field; and the most jobs it can take.
 fn tune_spec(
     spec: Option<&std::path::Path>,
     base: Option<&str>,
@@ -153,7 +153,7 @@ fn tune_spec(
     budget: Option<f64>,
     evals: Option<u32>,
     seed: Option<u64>,
-) -> Result<tune::TuneSpec, String> {
+) -> Result<(tune::TuneSpec, u64), String> {
     use serde_json::{json, Value};
     let mut v = match spec {
         Some(p) => {
@@ -189,7 +189,9 @@ fn tune_spec(
         obj.insert("seed".into(), json!(s));
     }
     let from = spec.map_or("tune".to_string(), |p| p.display().to_string());
-    tune::spec_from_value(v).map_err(|e| format!("{from}: {e}"))
+    let spec = tune::spec_from_value(v).map_err(|e| format!("{from}: {e}"))?;
+    let tuner = tune::Tuner::new(spec.clone()).map_err(|e| format!("{from}: {e}"))?;
+    Ok((spec, tuner.max_jobs()))
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
@@ -345,7 +347,7 @@ fn main() -> ExitCode {
             }
         }
         Command::Tune { base, out, spec, objective, budget, evals, seed, threads, quiet } => {
-            let spec = match tune_spec(spec.as_deref(), base.as_deref(), objective, budget, evals, seed) {
+            let (spec, total) = match tune_spec(spec.as_deref(), base.as_deref(), objective, budget, evals, seed) {
                 Ok(s) => s,
                 Err(e) => return bad_input(e),
             };
@@ -354,10 +356,6 @@ fn main() -> ExitCode {
                     return bad_input(format!("--threads: {e}"));
                 }
             }
-            let total = match tune::Tuner::new(spec.clone()) {
-                Ok(t) => t.max_jobs(),
-                Err(e) => return bad_input(format!("tune spec: {e}")),
-            };
             let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(total) };
             bar.set_style(
                 indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {per_sec}, eta {eta}")

@@ -202,6 +202,8 @@ impl LoopSearch {
         let remaining = (self.max_evaluations - self.evaluations) as usize;
         let (positions, evaluate) = match &self.phase {
             Phase::Done => return None,
+            // Run; the swarm starts in set_limit, once the budget is known.
+            Phase::Given if self.given.is_some() => return None,
             Phase::Given => (vec![vec![0.0; d]], 1),
             _ if limit.is_none() => return None,
             Phase::Init { positions, .. } => (positions[1..].to_vec(), remaining.min(positions.len() - 1)),
