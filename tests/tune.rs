@@ -265,7 +265,8 @@ fn spec_error(edit: impl FnOnce(&mut Value)) -> String {
 
 #[test]
 fn bad_tune_specs_get_config_style_errors_naming_the_field() {
-    let cases: Vec<(Box<dyn FnOnce(&mut Value)>, &str)> = vec![
+    type Edit = Box<dyn FnOnce(&mut Value)>;
+    let cases: Vec<(Edit, &str)> = vec![
         (Box::new(|v| v["budget"] = json!(-1.0)), "budget: must be a finite number > 0, got -1"),
         (Box::new(|v| v["evaluations"] = json!(0)), "evaluations: must be in [1, 100000], got 0"),
         (Box::new(|v| v["seed"] = json!(1u64 << 53)), "seed: must be in [0, 2^53 − 1 = 9007199254740991], got 9007199254740992"),
