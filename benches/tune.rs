@@ -36,7 +36,10 @@ fn main() {
         "default tuning of case 1 (3 loops × 200 evaluations, T = 100 s): {} jobs on {cores} thread(s)",
         jobs.load(Ordering::Relaxed)
     );
-    println!("  wall {wall:.2} s (load average at start: {})", load.split_whitespace().take(3).collect::<Vec<_>>().join(" "));
+    println!(
+        "  wall {wall:.2} s (load average at start: {})",
+        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+    );
     if let Some(cpu) = cpu {
         println!("  CPU  {cpu:.2} s: {:.2} s of wall time on {cores} otherwise idle core(s)", cpu / cores as f64);
     }
