@@ -18,7 +18,7 @@ wasm-web:
 	python3 scripts/wasm.py web
 
 wasm-node:
-	python3 scripts/wasm.py nodejs
+	python3 scripts/wasm.py nodejs nodejs-tune
 
 www/node_modules: www/package.json www/package-lock.json
 	$(NPM_CI)
@@ -64,4 +64,4 @@ compare:
 
 clean:
 	$(CARGO) clean
-	rm -rf www/dist www/pkg tests/node/pkg www/node_modules
+	rm -rf www/dist www/pkg www/pkg-tune tests/node/pkg tests/node/pkg-tune www/node_modules

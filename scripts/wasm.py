@@ -6,7 +6,7 @@ wasm-pack (cargo install), and npm's binaryen for wasm-opt (npm ci in www/). Not
 downloaded from outside the package registries.
 
     scripts/wasm.py            build every target
-    scripts/wasm.py nodejs     build one target
+    scripts/wasm.py nodejs     build one target (names as in wasm-pack.toml)
     scripts/wasm.py --tools    only install the tools
     scripts/wasm.py --sizes    print the size of each built .wasm (raw and gzip)
 """
@@ -84,10 +84,12 @@ def reproducible_env():
 
 def build(target):
     out = ROOT / target["out-dir"]
-    cmd = ["wasm-pack", "build", "--target", target["name"], "--out-dir", out, "--no-pack"]
+    name = target.get("out-name", "rov_sim")
+    cmd = ["wasm-pack", "build", "--target", target.get("target", target["name"]), "--out-dir", out, "--out-name", name, "--no-pack"]
     cmd += ["--release" if CFG["build"].get("profile", "release") == "release" else "--dev"]
-    run(cmd + ["--"] + CFG["build"].get("cargo-args", []), cwd=ROOT, env=reproducible_env())
-    wasm = next(out.glob("*_bg.wasm"))
+    cargo_args = target.get("cargo-args", CFG["build"].get("cargo-args", []))
+    run(cmd + ["--"] + cargo_args, cwd=ROOT, env=reproducible_env())
+    wasm = out / f"{name}_bg.wasm"
     opt = CFG.get("wasm-opt", {})
     if opt.get("enabled", True):
         tmp = wasm.with_suffix(".opt.wasm")

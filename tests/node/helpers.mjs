@@ -14,6 +14,13 @@ if (!existsSync(pkgPath)) {
 }
 export const rov = require(pkgPath);
 
+/** The tuning module (`Tuner`), built separately so the playground's module stays small. */
+export const TUNE_PKG = join(ROOT, 'tests', 'node', 'pkg-tune', 'rov_sim_tune.js');
+export function tuneRov() {
+  if (!existsSync(TUNE_PKG)) throw new Error(`no wasm tuning package at ${TUNE_PKG}: build it with scripts/wasm.py nodejs-tune (make test does)`);
+  return require(TUNE_PKG);
+}
+
 export const NATIVE = join(ROOT, 'target', 'release', 'rov-sim');
 
 /** Runs the native CLI on `scenario`; returns { dir, metrics } with the CSVs in dir. */
