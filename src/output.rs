@@ -1,15 +1,54 @@
-//! Results on disk that are never half-written or mixed with an older run.
+//! Results on disk that are never half-written, never mixed with an older run and never
+//! written by two processes at once.
 //!
-//! Every output file is written to a temporary name in its own directory, flushed, synced and
-//! then renamed over its final name, so a reader sees either the old file or the new one, never
-//! a prefix. A result directory ([`OutputDir`]) stages all its files that way and renames its
-//! completion marker (e.g. `metrics.json`) last: a directory without its marker is incomplete.
+//! This is the interface the CLI's `run`, `sweep`, `merge` and `tune` write through:
 //!
-//! This is the interface the CLI's `run`, `sweep`, `merge` and `tune` write through.
+//! - [`OutputDir::open`]`(dir)` takes the directory `dir` (created if missing) for one result.
+//!   An exclusive lock — `flock` on `dir/.rov-sim.lock`, which holds the writer's PID and is
+//!   released by the kernel if the writer dies — refuses a second writer with an error naming
+//!   the directory and the holder's PID ([`OutputError::is_busy`]). Temporary files left by a
+//!   writer that was killed are removed.
+//! - [`OutputDir::stage`]`(name, |w| …)` writes the file `name` under a hidden temporary name
+//!   beside it (`.NAME.tmp-PID-N`, created exclusively, so never through a planted symlink),
+//!   flushed and synced. Until the commit the directory still shows the previous result.
+//! - [`OutputDir::commit`]`(marker)` puts every staged file in place by `rename` (a symlink at
+//!   a final name is replaced, never written through), removes the files of the previous result
+//!   that this one does not have (e.g. `old_loop.csv` from a run with other loop ids; the
+//!   hidden manifest `.rov-sim-files` lists what the last result wrote, so files that rov-sim
+//!   did not write are never touched), and renames `marker` (e.g. `metrics.json`) last. While
+//!   it runs a file `INCOMPLETE` says so.
+//! - [`write_file_atomic`]`(path, |w| …)`: one file, same guarantees, locked through
+//!   `.NAME.lock` beside it.
+//! - [`StreamFile`]: one file filled progressively (a sweep's rows, streamed as they finish),
+//!   under the plainly named `NAME.partial` until [`StreamFile::commit`] renames it to `NAME`;
+//!   a partial left by a failure or a kill can be resumed by the same producer
+//!   ([`StreamFile::resume`]) and by nothing else.
+//!
+//! So after any failure — an error such as ENOSPC or EFBIG, a panic, `kill -9` — a result
+//! directory holds either the previous complete result (with its marker, no `INCOMPLETE`) or
+//! a file `INCOMPLETE`; a single output file is either the previous complete file or absent,
+//! with at most a `NAME.partial` beside it.
+//!
+//! The directory named by the caller may itself be a symlink (it is the caller's choice);
+//! entries inside it are never followed. A directory written by a version without the manifest
+//! has no record of its files: stale ones are then left (and never deleted by guess).
+//!
+//! For the tests of interrupted commits, `ROV_SIM_TEST_COMMIT_PAUSE_MS` (milliseconds) makes
+//! [`OutputDir::commit`] pause between its steps.
 
-use std::fs::{self, File};
-use std::io::{self, BufWriter, Write};
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The lock file of a result directory.
+pub const LOCK_NAME: &str = ".rov-sim.lock";
+/// The manifest of a result directory: the names of the files its last result wrote.
+pub const MANIFEST_NAME: &str = ".rov-sim-files";
+/// Present while a result directory is being committed, and left behind if that fails.
+pub const INCOMPLETE_NAME: &str = "INCOMPLETE";
+/// Suffix of a [`StreamFile`]'s partial output.
+pub const PARTIAL_SUFFIX: &str = ".partial";
 
 /// Why an output could not be written: the path and the underlying I/O error.
 #[derive(Debug)]
@@ -26,31 +65,201 @@ impl std::fmt::Display for OutputError {
 
 impl std::error::Error for OutputError {}
 
+impl OutputError {
+    /// Whether another process is writing this output (its lock is held).
+    pub fn is_busy(&self) -> bool {
+        self.busy().is_some()
+    }
+
+    /// The PID of the process holding the lock, when it is busy and the PID was readable.
+    pub fn holder_pid(&self) -> Option<u32> {
+        self.busy().and_then(|b| b.pid)
+    }
+
+    fn busy(&self) -> Option<&Busy> {
+        self.error.get_ref().and_then(|e| e.downcast_ref::<Busy>())
+    }
+}
+
+/// The error inside an [`OutputError`] for a held lock.
+#[derive(Debug)]
+struct Busy {
+    pid: Option<u32>,
+}
+
+impl std::fmt::Display for Busy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let pid = self.pid.map_or("PID unknown".to_string(), |p| format!("PID {p}"));
+        write!(f, "is being written by another rov-sim process ({pid}); wait for it to finish or choose another output")
+    }
+}
+
+impl std::error::Error for Busy {}
+
 fn at(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
     move |error| OutputError { path: path.to_path_buf(), error }
 }
 
-/// A temporary name beside `path`, unique to this process.
-fn temp_name(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+fn invalid(path: &Path, msg: String) -> OutputError {
+    OutputError { path: path.to_path_buf(), error: io::Error::new(io::ErrorKind::InvalidInput, msg) }
 }
 
-/// Writes `path` atomically: `write` fills a temporary file beside it, which is synced and
-/// renamed over `path`. On any error the temporary file is removed and `path` is untouched.
-pub fn write_file_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), OutputError> {
-    let tmp = stage_file(path, write)?;
-    fs::rename(&tmp, path).map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        at(path)(e)
+/// `path`'s directory, `.` for a bare file name.
+fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+/// Opens `path` for reading and writing without following a symlink at `path`.
+fn open_no_follow(path: &Path, create: bool) -> io::Result<File> {
+    let mut o = OpenOptions::new();
+    o.read(true).write(true).create(create).truncate(false);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        o.custom_flags(libc::O_NOFOLLOW);
+    }
+    o.open(path).map_err(|e| {
+        #[cfg(unix)]
+        if e.raw_os_error() == Some(libc::ELOOP) {
+            return io::Error::new(io::ErrorKind::InvalidInput, "is a symbolic link; refusing to follow it");
+        }
+        e
     })
 }
 
-/// Writes a temporary file for `path` and returns its name; removes it on error.
+/// Whether the open `file` is still the file at `path` (not unlinked or replaced meanwhile).
+fn same_file(file: &File, path: &Path) -> io::Result<bool> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let a = file.metadata()?;
+        match fs::symlink_metadata(path) {
+            Ok(b) => Ok(a.dev() == b.dev() && a.ino() == b.ino()),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(false),
+            Err(e) => Err(e),
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, path);
+        Ok(true)
+    }
+}
+
+/// Makes the renames and removals in `dir` durable (best effort: some file systems refuse
+/// to sync a directory, and the data files themselves are already synced).
+fn sync_dir(dir: &Path) {
+    #[cfg(unix)]
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+    #[cfg(not(unix))]
+    let _ = dir;
+}
+
+fn remove_if_present(path: &Path) -> io::Result<()> {
+    match fs::remove_file(path) {
+        Err(e) if e.kind() != io::ErrorKind::NotFound => Err(e),
+        _ => Ok(()),
+    }
+}
+
+/// An exclusive lock on an output, held until dropped. Uses `flock` through
+/// [`File::try_lock`], so a killed holder never leaves a stale lock.
+#[derive(Debug)]
+pub struct OutputLock {
+    file: File,
+    path: PathBuf,
+}
+
+impl OutputLock {
+    /// Locks `lock_path` (created if missing) for the output `target`, or fails at once with
+    /// a busy error naming `target` and the holder's PID.
+    pub fn acquire(lock_path: &Path, target: &Path) -> Result<Self, OutputError> {
+        // The holder removes the lock file before releasing it; a process that opened the old
+        // file just before may then lock an unlinked file, so check and retry.
+        for _ in 0..32 {
+            let mut file = open_no_follow(lock_path, true).map_err(at(lock_path))?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(fs::TryLockError::WouldBlock) => {
+                    let mut text = String::new();
+                    let _ = file.read_to_string(&mut text);
+                    let pid = text.trim().parse().ok();
+                    return Err(OutputError {
+                        path: target.to_path_buf(),
+                        error: io::Error::new(io::ErrorKind::ResourceBusy, Busy { pid }),
+                    });
+                }
+                Err(fs::TryLockError::Error(e)) => return Err(at(lock_path)(e)),
+            }
+            if !same_file(&file, lock_path).map_err(at(lock_path))? {
+                continue;
+            }
+            let write_pid = |f: &mut File| -> io::Result<()> {
+                f.set_len(0)?;
+                f.seek(SeekFrom::Start(0))?;
+                writeln!(f, "{}", std::process::id())
+            };
+            write_pid(&mut file).map_err(at(lock_path))?;
+            return Ok(Self { file, path: lock_path.to_path_buf() });
+        }
+        Err(at(lock_path)(io::Error::other("the lock file kept changing; is another process removing it?")))
+    }
+}
+
+impl Drop for OutputLock {
+    fn drop(&mut self) {
+        // Unlink while still holding the lock, then release it by closing the file.
+        let _ = fs::remove_file(&self.path);
+        let _ = self.file.unlock();
+    }
+}
+
+/// The lock file for a single output file: `.NAME.lock` beside it.
+fn lock_path_for(path: &Path) -> PathBuf {
+    parent_of(path).join(format!(".{}.lock", file_name(path)))
+}
+
+static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Whether `name` is one of our temporary names (`.NAME.tmp-PID-N`).
+fn is_temp_name(name: &str) -> bool {
+    let Some(rest) = name.strip_prefix('.') else { return false };
+    let Some(i) = rest.rfind(".tmp-") else { return false };
+    let tail = &rest[i + 5..];
+    let mut parts = tail.split('-');
+    let ok = |p: Option<&str>| p.is_some_and(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()));
+    i > 0 && ok(parts.next()) && ok(parts.next()) && parts.next().is_none()
+}
+
+/// Creates a new temporary file beside `path`, exclusively (never through an existing entry).
+fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
+    let dir = parent_of(path);
+    let name = file_name(path);
+    loop {
+        let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+        let tmp = dir.join(format!(".{name}.tmp-{}-{n}", std::process::id()));
+        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(f) => return Ok((tmp, f)),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && n < u64::MAX => continue,
+            Err(e) => return Err(e),
+        }
+    }
+}
+
+/// Writes a synced temporary file for `path` and returns its name; removes it on error.
 fn stage_file(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<PathBuf, OutputError> {
-    let tmp = temp_name(path);
+    let (tmp, file) = create_temp(path).map_err(at(path))?;
     let result = (|| {
-        let mut w = BufWriter::new(File::create(&tmp)?);
+        let mut w = BufWriter::new(file);
         write(&mut w)?;
         let f = w.into_inner().map_err(|e| e.into_error())?;
         f.sync_all()
@@ -64,67 +273,435 @@ fn stage_file(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>)
     }
 }
 
+/// Removes temporary files of dead writers in `dir` (`only_for`: those of one file name).
+fn remove_stale_temps(dir: &Path, only_for: Option<&str>) {
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let ours = only_for.is_none_or(|f| name.starts_with(&format!(".{f}.tmp-")));
+        if ours && is_temp_name(&name) {
+            let _ = fs::remove_file(e.path());
+        }
+    }
+}
+
+/// Writes `path` atomically and exclusively: `write` fills a temporary file beside it, which
+/// is synced and renamed over `path` (replacing a symlink there, never following it). On any
+/// error the temporary file is removed and `path` is untouched. A second writer of the same
+/// path at the same time is refused ([`OutputError::is_busy`]).
+pub fn write_file_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), OutputError> {
+    let _lock = OutputLock::acquire(&lock_path_for(path), path)?;
+    remove_stale_temps(parent_of(path), Some(&file_name(path)));
+    let tmp = stage_file(path, write)?;
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        at(path)(e)
+    })?;
+    sync_dir(parent_of(path));
+    Ok(())
+}
+
+/// A plain file name: no directory part, not hidden, not one of the directory's own files.
+fn check_name(dir: &Path, name: &str) -> Result<(), OutputError> {
+    let plain = !name.is_empty()
+        && !name.starts_with('.')
+        && !name.contains(['/', '\\', '\0'])
+        && name != INCOMPLETE_NAME
+        && !name.ends_with(PARTIAL_SUFFIX);
+    if plain {
+        Ok(())
+    } else {
+        Err(invalid(&dir.join(name), format!("{name:?} is not allowed as an output file name")))
+    }
+}
+
+/// The names the directory's manifest lists (only plain names: a tampered manifest cannot
+/// point outside the directory).
+fn read_manifest(dir: &Path) -> Vec<String> {
+    let path = dir.join(MANIFEST_NAME);
+    let Ok(mut f) = File::open(&path) else { return Vec::new() };
+    let mut text = String::new();
+    if f.read_to_string(&mut text).is_err() {
+        return Vec::new();
+    }
+    text.lines().filter(|n| check_name(dir, n).is_ok()).map(str::to_string).collect()
+}
+
 /// A result directory being written: files are staged under temporary names and appear under
-/// their own names only at [`OutputDir::commit`], the marker last.
+/// their own names only at [`OutputDir::commit`], the marker last. Holds the directory's lock
+/// until dropped.
 pub struct OutputDir {
     dir: PathBuf,
-    staged: Vec<(PathBuf, PathBuf)>,
+    staged: Vec<(PathBuf, String)>,
+    _lock: OutputLock,
 }
 
 impl OutputDir {
-    /// Opens `dir` (created if missing) for writing one result.
+    /// Opens `dir` (created if missing) for writing one result: takes its lock (a second
+    /// writer is refused) and removes temporary files a killed writer left.
     pub fn open(dir: &Path) -> Result<Self, OutputError> {
         fs::create_dir_all(dir).map_err(at(dir))?;
-        Ok(Self { dir: dir.to_path_buf(), staged: Vec::new() })
+        if !fs::metadata(dir).map_err(at(dir))?.is_dir() {
+            return Err(invalid(dir, "is not a directory".into()));
+        }
+        let lock = OutputLock::acquire(&dir.join(LOCK_NAME), dir)?;
+        remove_stale_temps(dir, None);
+        Ok(Self { dir: dir.to_path_buf(), staged: Vec::new(), _lock: lock })
     }
 
     pub fn path(&self) -> &Path {
         &self.dir
     }
 
-    /// Stages the file `name` (a plain file name, no directories), filled by `write`.
+    /// Stages the file `name` (a plain file name: no directories, not hidden), filled by
+    /// `write`. Staging a name twice keeps the second.
     pub fn stage(
         &mut self,
         name: &str,
         write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
     ) -> Result<(), OutputError> {
-        let path = self.dir.join(name);
-        let tmp = stage_file(&path, write)?;
-        self.staged.push((tmp, path));
+        check_name(&self.dir, name)?;
+        let tmp = stage_file(&self.dir.join(name), write)?;
+        if let Some(i) = self.staged.iter().position(|(_, n)| n == name) {
+            let (old, _) = self.staged.remove(i);
+            let _ = fs::remove_file(old);
+        }
+        self.staged.push((tmp, name.to_string()));
         Ok(())
     }
 
-    /// Renames every staged file into place, `marker` (which must have been staged) last, and
-    /// returns the final paths in the order they were staged.
+    /// Writes `name` in the directory through a temporary file (for the directory's own
+    /// bookkeeping files, under the lock).
+    fn put(&self, name: &str, text: &str) -> Result<(), OutputError> {
+        let path = self.dir.join(name);
+        let tmp = stage_file(&path, |w| w.write_all(text.as_bytes()))?;
+        fs::rename(&tmp, &path).map_err(|e| {
+            let _ = fs::remove_file(&tmp);
+            at(&path)(e)
+        })
+    }
+
+    /// Renames every staged file into place, `marker` (which must have been staged) last;
+    /// removes the previous result's files that this result does not have; returns the final
+    /// paths in the order they were staged.
     pub fn commit(mut self, marker: &str) -> Result<Vec<PathBuf>, OutputError> {
         let marker_path = self.dir.join(marker);
-        // The old marker goes first: from here until the new one lands the directory says
-        // "incomplete" rather than pairing an old marker with new files.
-        match fs::remove_file(&marker_path) {
-            Ok(()) => {}
-            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
-            Err(e) => return Err(at(&marker_path)(e)),
+        if !self.staged.iter().any(|(_, n)| n == marker) {
+            return Err(invalid(&marker_path, "the completion marker was never staged".into()));
         }
-        if !self.staged.iter().any(|(_, p)| *p == marker_path) {
-            let error = io::Error::new(io::ErrorKind::InvalidInput, "the completion marker was never staged");
-            return Err(OutputError { path: marker_path, error });
+        let old = read_manifest(&self.dir);
+        let new: Vec<String> = self.staged.iter().map(|(_, n)| n.clone()).collect();
+        let pause = pause_between_steps();
+        // From here until the new marker lands the directory says "incomplete" rather than
+        // pairing an old marker with new files, or new files with an old one's stale ones.
+        self.put(
+            INCOMPLETE_NAME,
+            &format!(
+                "rov-sim (PID {}) began writing a result here and has not finished: the files beside this one \
+                 may come from two different runs. Write the result again.\n",
+                std::process::id()
+            ),
+        )?;
+        sync_dir(&self.dir);
+        remove_if_present(&marker_path).map_err(at(&marker_path))?;
+        let mut union = old.clone();
+        union.extend(new.iter().filter(|n| !old.contains(n)).cloned());
+        self.put(MANIFEST_NAME, &lines(&union))?;
+        pause();
+        for (tmp, name) in self.staged.iter().filter(|(_, n)| n != marker) {
+            let path = self.dir.join(name);
+            fs::rename(tmp, &path).map_err(at(&path))?;
+            pause();
         }
-        let is_marker = |i: &usize| self.staged[*i].1 == marker_path;
-        let order: Vec<usize> =
-            (0..self.staged.len()).filter(|i| !is_marker(i)).chain((0..self.staged.len()).filter(is_marker)).collect();
-        for i in order {
-            let (tmp, path) = &self.staged[i];
-            fs::rename(tmp, path).map_err(at(path))?;
+        for name in old.iter().filter(|n| !new.contains(n)) {
+            let path = self.dir.join(name);
+            remove_if_present(&path).map_err(at(&path))?;
         }
-        Ok(self.staged.drain(..).map(|(_, p)| p).collect())
+        self.put(MANIFEST_NAME, &lines(&new))?;
+        let (tmp, _) = self.staged.iter().find(|(_, n)| n == marker).expect("checked above");
+        fs::rename(tmp, &marker_path).map_err(at(&marker_path))?;
+        sync_dir(&self.dir);
+        pause();
+        let incomplete = self.dir.join(INCOMPLETE_NAME);
+        remove_if_present(&incomplete).map_err(at(&incomplete))?;
+        sync_dir(&self.dir);
+        Ok(self.staged.drain(..).map(|(_, n)| self.dir.join(n)).collect())
+    }
+}
+
+fn lines(names: &[String]) -> String {
+    names.iter().map(|n| format!("{n}\n")).collect()
+}
+
+/// The test seam of the module docs: a pause between the steps of a commit.
+fn pause_between_steps() -> impl Fn() {
+    let ms = std::env::var("ROV_SIM_TEST_COMMIT_PAUSE_MS").ok().and_then(|v| v.parse::<u64>().ok()).unwrap_or(0);
+    move || {
+        if ms > 0 {
+            std::thread::sleep(std::time::Duration::from_millis(ms));
+        }
     }
 }
 
 impl Drop for OutputDir {
-    /// An uncommitted result leaves nothing behind.
+    /// An uncommitted result leaves nothing behind (the previous result stays as it was).
     fn drop(&mut self) {
         for (tmp, _) in &self.staged {
             let _ = fs::remove_file(tmp);
         }
+    }
+}
+
+/// One output file filled progressively: bytes go to `NAME.partial`, which says plainly that
+/// it is incomplete, and [`StreamFile::commit`] renames it to `NAME` (replacing a symlink
+/// there, never following it). The path is locked while the stream is open.
+///
+/// `NAME.partial.id` records an identity string of what is being written (for a sweep: its
+/// spec and shard). After a failure or a kill the partial stays, so that
+/// [`StreamFile::resume`] with the same identity can continue it; any other writer is refused
+/// until it is resumed or removed.
+pub struct StreamFile {
+    path: PathBuf,
+    partial: PathBuf,
+    id_path: PathBuf,
+    out: BufWriter<File>,
+    _lock: OutputLock,
+}
+
+impl StreamFile {
+    /// `NAME.partial` for `path`.
+    pub fn partial_path(path: &Path) -> PathBuf {
+        parent_of(path).join(format!("{}{PARTIAL_SUFFIX}", file_name(path)))
+    }
+
+    fn id_path(path: &Path) -> PathBuf {
+        parent_of(path).join(format!("{}{PARTIAL_SUFFIX}.id", file_name(path)))
+    }
+
+    /// Starts `path` afresh. Refused when an earlier partial of it exists (it may hold hours
+    /// of work: resume it or remove it).
+    pub fn create(path: &Path, identity: &str) -> Result<Self, OutputError> {
+        let lock = OutputLock::acquire(&lock_path_for(path), path)?;
+        let partial = Self::partial_path(path);
+        if fs::symlink_metadata(&partial).is_ok() {
+            return Err(OutputError {
+                path: partial,
+                error: io::Error::new(
+                    io::ErrorKind::AlreadyExists,
+                    "holds the unfinished output of an earlier run: resume it, or remove it to start again",
+                ),
+            });
+        }
+        Self::start(path, identity, lock)
+    }
+
+    fn start(path: &Path, identity: &str, lock: OutputLock) -> Result<Self, OutputError> {
+        let partial = Self::partial_path(path);
+        let id_path = Self::id_path(path);
+        remove_stale_temps(parent_of(path), Some(&file_name(&id_path)));
+        let tmp = stage_file(&id_path, |w| w.write_all(identity.as_bytes()))?;
+        fs::rename(&tmp, &id_path).map_err(at(&id_path))?;
+        let file = OpenOptions::new().write(true).create_new(true).open(&partial).map_err(at(&partial))?;
+        sync_dir(parent_of(path));
+        Ok(Self { path: path.to_path_buf(), partial, id_path, out: BufWriter::new(file), _lock: lock })
+    }
+
+    /// Continues the partial output of `path` if there is one, after checking that it was
+    /// started with the same `identity`; else starts afresh. Returns the stream and, when a
+    /// partial was found, a reader over its bytes: the caller checks them and calls
+    /// [`StreamFile::keep`] with the length of the valid prefix before writing more.
+    pub fn resume(path: &Path, identity: &str) -> Result<(Self, Option<io::BufReader<File>>), OutputError> {
+        let lock = OutputLock::acquire(&lock_path_for(path), path)?;
+        let partial = Self::partial_path(path);
+        if fs::symlink_metadata(&partial).is_err() {
+            return Ok((Self::start(path, identity, lock)?, None));
+        }
+        let id_path = Self::id_path(path);
+        let mut found = String::new();
+        let read_id = open_no_follow(&id_path, false).and_then(|mut f| f.read_to_string(&mut found));
+        if read_id.is_err() || found != identity {
+            let why = match read_id {
+                Err(e) => format!("cannot be resumed: its record {} is unreadable ({e})", id_path.display()),
+                Ok(_) => "was started by a different run (another spec or shard): it cannot be resumed by this \
+                          one; remove it or write elsewhere"
+                    .to_string(),
+            };
+            return Err(OutputError { path: partial, error: io::Error::new(io::ErrorKind::InvalidData, why) });
+        }
+        let file = open_no_follow(&partial, false).map_err(at(&partial))?;
+        let reader = io::BufReader::new(file.try_clone().map_err(at(&partial))?);
+        Ok((Self { path: path.to_path_buf(), partial, id_path, out: BufWriter::new(file), _lock: lock }, Some(reader)))
+    }
+
+    /// Keeps the first `len` bytes of the partial (dropping a torn tail) and appends after them.
+    pub fn keep(&mut self, len: u64) -> Result<(), OutputError> {
+        let f = self.out.get_mut();
+        f.set_len(len).and_then(|_| f.seek(SeekFrom::Start(len))).map(|_| ()).map_err(at(&self.partial))
+    }
+
+    /// Where the bytes go.
+    pub fn writer(&mut self) -> &mut BufWriter<File> {
+        &mut self.out
+    }
+
+    /// Pushes buffered bytes to the partial file (so a kill loses at most what came after).
+    pub fn flush(&mut self) -> Result<(), OutputError> {
+        self.out.flush().map_err(at(&self.partial))
+    }
+
+    /// The partial file's path.
+    pub fn partial(&self) -> &Path {
+        &self.partial
+    }
+
+    /// Flushes, syncs and renames the partial to its final name.
+    pub fn commit(mut self) -> Result<PathBuf, OutputError> {
+        self.out.flush().map_err(at(&self.partial))?;
+        self.out.get_ref().sync_all().map_err(at(&self.partial))?;
+        fs::rename(&self.partial, &self.path).map_err(at(&self.path))?;
+        let _ = fs::remove_file(&self.id_path);
+        sync_dir(parent_of(&self.path));
+        Ok(self.path.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tmpdir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("rov-sim-output-{}-{name}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> =
+            fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn temp_names_are_recognised_exactly() {
+        assert!(is_temp_name(".a.csv.tmp-12-0"));
+        assert!(!is_temp_name(".a.csv.tmp-12"));
+        assert!(!is_temp_name("a.csv.tmp-12-0"));
+        assert!(!is_temp_name(".tmp-1-2"));
+        assert!(!is_temp_name(".a.tmp-1-2x"));
+    }
+
+    #[test]
+    fn second_writer_is_refused_with_the_pid_until_the_first_is_done() {
+        let d = tmpdir("lock");
+        let first = OutputDir::open(&d).unwrap();
+        let e = OutputDir::open(&d).err().expect("a second writer is refused");
+        assert!(e.is_busy());
+        assert_eq!(e.holder_pid(), Some(std::process::id()));
+        assert_eq!(e.path, d);
+        assert!(e.to_string().contains(&format!("another rov-sim process (PID {})", std::process::id())), "{e}");
+        drop(first);
+        assert!(!d.join(LOCK_NAME).exists(), "the lock file goes with the lock");
+        OutputDir::open(&d).unwrap();
+    }
+
+    #[test]
+    fn commit_replaces_the_previous_result_and_removes_its_stale_files() {
+        let d = tmpdir("stale");
+        fs::write(d.join("notes.txt"), "mine").unwrap();
+        let mut o = OutputDir::open(&d).unwrap();
+        for n in ["a.csv", "b.csv", "m.json"] {
+            o.stage(n, |w| w.write_all(n.as_bytes())).unwrap();
+        }
+        o.commit("m.json").unwrap();
+        let mut o = OutputDir::open(&d).unwrap();
+        o.stage("c.csv", |w| w.write_all(b"c2")).unwrap();
+        o.stage("m.json", |w| w.write_all(b"m2")).unwrap();
+        o.commit("m.json").unwrap();
+        assert_eq!(names(&d), [MANIFEST_NAME, "c.csv", "m.json", "notes.txt"]);
+        assert_eq!(fs::read_to_string(d.join("m.json")).unwrap(), "m2");
+        assert_eq!(fs::read_to_string(d.join("notes.txt")).unwrap(), "mine", "files rov-sim did not write stay");
+    }
+
+    #[test]
+    fn a_failed_stage_leaves_the_previous_result() {
+        let d = tmpdir("fail");
+        let mut o = OutputDir::open(&d).unwrap();
+        o.stage("a.csv", |w| w.write_all(b"old")).unwrap();
+        o.stage("m.json", |w| w.write_all(b"old")).unwrap();
+        o.commit("m.json").unwrap();
+        let mut o = OutputDir::open(&d).unwrap();
+        o.stage("b.csv", |w| w.write_all(b"new")).unwrap();
+        let e = o.stage("a.csv", |w| {
+            w.write_all(b"ne")?;
+            Err(io::Error::new(io::ErrorKind::StorageFull, "disk full"))
+        });
+        assert!(e.is_err());
+        drop(o);
+        assert_eq!(names(&d), [MANIFEST_NAME, "a.csv", "m.json"]);
+        assert_eq!(fs::read_to_string(d.join("a.csv")).unwrap(), "old");
+    }
+
+    #[test]
+    fn bad_names_and_a_missing_marker_are_refused_before_anything_changes() {
+        let d = tmpdir("names");
+        let mut o = OutputDir::open(&d).unwrap();
+        for bad in ["", "../x", "a/b", ".hidden", INCOMPLETE_NAME, "x.partial"] {
+            assert!(o.stage(bad, |_| Ok(())).is_err(), "{bad:?}");
+        }
+        o.stage("a.csv", |w| w.write_all(b"a")).unwrap();
+        assert!(o.commit("m.json").is_err());
+        assert_eq!(names(&d), Vec::<String>::new());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn symlinks_inside_are_replaced_never_written_through() {
+        let d = tmpdir("symlink");
+        let victim = d.join("victim");
+        fs::write(&victim, "precious").unwrap();
+        let out = d.join("out");
+        fs::create_dir(&out).unwrap();
+        std::os::unix::fs::symlink(&victim, out.join("a.csv")).unwrap();
+        std::os::unix::fs::symlink(&victim, out.join(LOCK_NAME)).unwrap();
+        let e = OutputDir::open(&out).err().expect("a symlinked lock file is refused");
+        assert!(e.to_string().contains("symbolic link"), "{e}");
+        fs::remove_file(out.join(LOCK_NAME)).unwrap();
+        let mut o = OutputDir::open(&out).unwrap();
+        o.stage("a.csv", |w| w.write_all(b"new")).unwrap();
+        o.stage("m.json", |w| w.write_all(b"{}")).unwrap();
+        o.commit("m.json").unwrap();
+        assert_eq!(fs::read_to_string(&victim).unwrap(), "precious");
+        assert!(!fs::symlink_metadata(out.join("a.csv")).unwrap().file_type().is_symlink());
+        let single = d.join("single.csv");
+        std::os::unix::fs::symlink(&victim, &single).unwrap();
+        write_file_atomic(&single, |w| w.write_all(b"x")).unwrap();
+        assert_eq!(fs::read_to_string(&victim).unwrap(), "precious");
+        assert_eq!(fs::read_to_string(&single).unwrap(), "x");
+    }
+
+    #[test]
+    fn stream_file_resumes_only_its_own_partial() {
+        let d = tmpdir("stream");
+        let path = d.join("map.csv");
+        let mut s = StreamFile::create(&path, "spec A").unwrap();
+        s.writer().write_all(b"h\n1\n2").unwrap();
+        assert!(StreamFile::create(&path, "spec A").err().unwrap().is_busy(), "locked while open");
+        drop(s); // as if killed: the partial stays
+        assert!(!path.exists());
+        let e = StreamFile::create(&path, "spec A").err().unwrap();
+        assert_eq!(e.error.kind(), io::ErrorKind::AlreadyExists);
+        let e = StreamFile::resume(&path, "spec B").err().unwrap();
+        assert!(e.to_string().contains("different run"), "{e}");
+        let (mut s, r) = StreamFile::resume(&path, "spec A").unwrap();
+        let mut text = String::new();
+        r.unwrap().read_to_string(&mut text).unwrap();
+        assert_eq!(text, "h\n1\n2");
+        s.keep(4).unwrap();
+        s.writer().write_all(b"2\n").unwrap();
+        s.commit().unwrap();
+        assert_eq!(fs::read_to_string(&path).unwrap(), "h\n1\n2\n");
+        assert_eq!(names(&d), ["map.csv"]);
     }
 }

@@ -146,7 +146,16 @@ pub struct RunSummary<'a> {
 /// Writes `dir/<loop-id>.csv` for each loop and `dir/metrics.json` (last, as the completion
 /// marker), each atomically (see [`crate::output`]).
 pub fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Vec<std::path::PathBuf>, crate::output::OutputError> {
-    let mut out = crate::output::OutputDir::open(dir)?;
+    write_outputs_to(sim, crate::output::OutputDir::open(dir)?)
+}
+
+/// As [`write_outputs`], into a directory already opened (and locked) before the run, so
+/// that a second writer is refused before it computes anything. CSVs of loops that the
+/// previous result in the directory had and this run has not are removed.
+pub fn write_outputs_to(
+    sim: &Simulation,
+    mut out: crate::output::OutputDir,
+) -> Result<Vec<std::path::PathBuf>, crate::output::OutputError> {
     for l in sim.loops() {
         if let Some(rec) = l.recorder() {
             out.stage(&format!("{}.csv", l.id()), |w| rec.write_csv(w))?;
@@ -158,7 +167,6 @@ pub fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Vec<std::path::Path
         warnings: sim.warnings().iter().map(|w| w.to_string()).collect(),
         loops: sim.metrics(),
     };
-    let json = serde_json::to_string_pretty(&summary).expect("metrics serialise");
-    out.stage("metrics.json", |w| w.write_all(json.as_bytes()))?;
+    out.stage("metrics.json", |w| serde_json::to_writer_pretty(&mut *w, &summary).map_err(std::io::Error::from))?;
     out.commit("metrics.json")
 }
