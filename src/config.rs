@@ -172,7 +172,11 @@ impl fmt::Display for ConfigWarning {
 }
 
 /// Parses a scenario from JSON text; errors name the field path (and the line and column).
+/// A leading byte-order mark is accepted; the text's nesting and list lengths are checked
+/// before it is converted ([`crate::input::check_shape`]).
 pub fn from_json(text: &str) -> Result<Scenario, ConfigError> {
+    let text = crate::input::strip_bom(text);
+    crate::input::check_shape(text, crate::input::Doc::Scenario)?;
     let de = &mut serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();

@@ -14,8 +14,9 @@
 //! Modules, from the ground up: [`model`] (eq 1–4), [`reference`] (eq 28), [`disturbance`]
 //! (eq 29), [`observer`] (eq 5–7, 30), [`control`] (eq 14–24, 31), [`sim`] (closed loop,
 //! integrators, recorder, step/run API), [`metrics`], [`config`] and [`validate`] (scenarios and
-//! presets), [`claims`] (the paper's five claims, checked), [`sweep`] (parameter maps),
-//! [`report`] (text and file output).
+//! presets), [`input`] (bounded reading of files and JSON), [`claims`] (the paper's five
+//! claims, checked), [`sweep`] (parameter maps, shards, merge), [`report`] (text and file
+//! output), [`output`] (atomic, exclusive result files).
 
 // Per-DOF loops index several parallel arrays (gains, units, names) by the same i.
 #![allow(clippy::needless_range_loop)]
@@ -24,6 +25,7 @@ pub mod claims;
 pub mod config;
 pub mod control;
 pub mod disturbance;
+pub mod input;
 pub mod metrics;
 pub mod model;
 pub mod observer;

@@ -9,15 +9,29 @@
 //!
 //! A path ending at a list of numbers (a gain vector) sets every element: `loops[0].controller.k2
 //! = 4` means `k2 = 4 I`. `[*]` applies to every element of a list (every loop that has the field).
+//!
+//! Sizes are checked before memory: the grid's size is computed from the axes' lengths in
+//! checked `u64` arithmetic (the same on wasm32, where `usize` has 32 bits) and refused above
+//! [`MAX_POINTS`] before any value is generated. Validation runs once per axis value, not per
+//! grid point (see [`Sweep::with_progress`]). [`run::run_ordered`] streams rows in grid order
+//! with bounded memory, [`stream::write_csv`] into a resumable CSV; [`merge::merge`] joins
+//! shards strictly.
+
+pub mod merge;
+mod rows;
+pub mod run;
+pub mod stream;
 
 use crate::config::{self, ConfigError, Scenario};
 use crate::metrics::LoopMetrics;
+use crate::validate::{validate_with, Checks, COMBINED_CHECKS};
 use crate::{SimOptions, Simulation, Status};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::fmt::Write as _;
 
-/// Most grid points in one sweep.
+/// Most grid points in one sweep (a sweep of 10⁶ points runs in bounded memory; shard it over
+/// machines with `--shard`).
 pub const MAX_POINTS: usize = 1_000_000;
 
 /// What to sweep.
@@ -71,8 +85,20 @@ pub struct Span {
 }
 
 impl AxisValues {
-    /// The values, or a message saying what is wrong.
+    /// How many values the axis has, without generating them.
+    pub fn count(&self) -> u64 {
+        match self {
+            AxisValues::List(v) => v.len() as u64,
+            AxisValues::Linspace(s) | AxisValues::Logspace(s) => u64::from(s.num),
+        }
+    }
+
+    /// The values, or a message saying what is wrong. More than [`MAX_POINTS`] is refused
+    /// before anything is allocated.
     pub fn values(&self) -> Result<Vec<f64>, String> {
+        if self.count() > MAX_POINTS as u64 {
+            return Err(format!("has {} values; a sweep has at most {MAX_POINTS} points", self.count()));
+        }
         let span = |s: &Span| {
             if !s.start.is_finite() || !s.stop.is_finite() {
                 return Err(format!("start and stop must be finite numbers, got {} and {}", s.start, s.stop));
@@ -198,6 +224,8 @@ pub struct Sweep {
     axes: Vec<Vec<f64>>,
     groups: Vec<&'static str>,
     columns: Vec<String>,
+    /// The selected loops' ids, in the base's order: the rows of every point.
+    loop_ids: Vec<String>,
 }
 
 fn err(path: impl Into<String>, message: impl Into<String>) -> ConfigError {
@@ -264,18 +292,45 @@ fn set_path(node: &mut Value, path: &str, value: f64) -> Result<usize, String> {
 }
 
 impl Sweep {
-    /// Checks the spec and every grid point's scenario; errors name the field.
+    /// Checks the spec and that every grid point's scenario is valid; errors name the field.
     pub fn new(spec: SweepSpec) -> Result<Self, ConfigError> {
+        Self::with_progress(spec, |_, _| {})
+    }
+
+    /// As [`Sweep::new`], calling `progress(done, total)` after each scenario validated (for a
+    /// progress bar: a 1000 × 1000 grid takes 2000 validations).
+    ///
+    /// Each axis value is validated once, with the other axis at its first value: every
+    /// field's check depends on that field alone except those under
+    /// [`COMBINED_CHECKS`](crate::validate::COMBINED_CHECKS), so when at most one axis touches
+    /// those, a point is valid exactly when each of its axis values is. When both axes touch
+    /// them (e.g. `dt` against `t_end`), every point is validated. Points run metrics-only, so
+    /// the recorder's memory limit does not apply.
+    pub fn with_progress(spec: SweepSpec, mut progress: impl FnMut(usize, usize)) -> Result<Self, ConfigError> {
         if spec.axes.is_empty() || spec.axes.len() > 2 {
             return Err(err("axes", format!("must list one or two axes, got {}", spec.axes.len())));
         }
+        let mut points: u64 = 1;
+        for (k, a) in spec.axes.iter().enumerate() {
+            if a.values.count() == 0 {
+                a.values.values().map_err(|m| err(format!("axes[{k}].values"), m))?;
+            }
+            points = points.checked_mul(a.values.count()).unwrap_or(u64::MAX);
+        }
+        if points > MAX_POINTS as u64 {
+            let counts: Vec<String> = spec.axes.iter().map(|a| a.values.count().to_string()).collect();
+            let size = match (counts.len(), spec.axes.iter().map(|a| a.values.count()).try_fold(1u64, u64::checked_mul))
+            {
+                (1, _) => counts[0].clone(),
+                (_, Some(p)) => format!("{} = {p}", counts.join(" × ")),
+                (_, None) => format!("{} (more than 2⁶⁴)", counts.join(" × ")),
+            };
+            return Err(err("axes", format!("the grid has {size} points; at most {MAX_POINTS} are allowed")));
+        }
+        let points = points as usize;
         let mut axes = Vec::new();
         for (k, a) in spec.axes.iter().enumerate() {
             axes.push(a.values.values().map_err(|m| err(format!("axes[{k}].values"), m))?);
-        }
-        let points: usize = axes.iter().map(Vec::len).product();
-        if points > MAX_POINTS {
-            return Err(err("axes", format!("the grid has {points} points; at most {MAX_POINTS} are allowed")));
         }
         let ids: Vec<&str> = spec.base.loops.iter().map(|l| l.id.as_str()).collect();
         if let Some(sel) = &spec.loops {
@@ -321,21 +376,53 @@ impl Sweep {
                 }
             })
             .collect();
+        let loop_ids = ids
+            .iter()
+            .filter(|id| spec.loops.as_ref().is_none_or(|sel| sel.iter().any(|s| s == *id)))
+            .map(|s| s.to_string())
+            .collect();
         let base = serde_json::to_value(&spec.base).map_err(|e| err("base", e.to_string()))?;
-        let sweep = Self { spec, base, axes, groups, columns };
-        for i in 0..points {
-            sweep.scenario(i)?;
-        }
+        let sweep = Self { spec, base, axes, groups, columns, loop_ids };
+        sweep.validate_grid(points, &mut progress)?;
         Ok(sweep)
+    }
+
+    /// The points to validate so that every point is known valid (see [`Sweep::with_progress`]).
+    fn validate_grid(&self, points: usize, progress: &mut dyn FnMut(usize, usize)) -> Result<(), ConfigError> {
+        let combined = |a: &Axis| COMBINED_CHECKS.iter().any(|p| a.path.starts_with(p));
+        let lens: Vec<usize> = self.axes.iter().map(Vec::len).collect();
+        let every_point = self.spec.axes.iter().filter(|a| combined(a)).count() > 1;
+        let total = if every_point { points } else { lens.iter().sum() };
+        let mut done = 0;
+        let mut check = |i: usize| {
+            self.scenario(i)?;
+            done += 1;
+            progress(done, total);
+            Ok(())
+        };
+        if every_point {
+            return (0..points).try_for_each(check);
+        }
+        // Row-major: axis k's value j with every other axis at its first value.
+        for k in 0..lens.len() {
+            let stride: usize = lens[k + 1..].iter().product();
+            (0..lens[k]).try_for_each(|j| check(j * stride))?;
+        }
+        Ok(())
     }
 
     pub fn spec(&self) -> &SweepSpec {
         &self.spec
     }
 
-    /// Number of grid points.
+    /// Number of grid points (at most [`MAX_POINTS`]).
     pub fn len(&self) -> usize {
         self.axes.iter().map(Vec::len).product()
+    }
+
+    /// The ids of the loops every point runs, in row order.
+    pub fn loop_ids(&self) -> &[String] {
+        &self.loop_ids
     }
 
     pub fn is_empty(&self) -> bool {
@@ -363,8 +450,11 @@ impl Sweep {
         v
     }
 
-    /// The scenario at point `i` (only the selected loops), validated.
+    /// The scenario at point `i` (only the selected loops), validated for a metrics-only run.
     pub fn scenario(&self, i: usize) -> Result<Scenario, ConfigError> {
+        if i >= self.len() {
+            return Err(err("", format!("point index {i} out of range: the grid has {} points", self.len())));
+        }
         let values = self.point(i);
         let mut j = self.base.clone();
         for (k, (a, x)) in self.spec.axes.iter().zip(&values).enumerate() {
@@ -375,7 +465,7 @@ impl Sweep {
         if let Some(sel) = &self.spec.loops {
             s.loops.retain(|l| sel.contains(&l.id));
         }
-        let report = crate::validate::validate(&s);
+        let report = validate_with(&s, Checks { record: false, warnings: false });
         if let Some(e) = report.errors.into_iter().next() {
             return Err(err(e.path, format!("{} (sweep point {i}: {})", e.message, self.describe(&values))));
         }
@@ -387,12 +477,22 @@ impl Sweep {
     }
 
     /// Runs point `i`: one row per selected loop, in the base's loop order.
+    ///
+    /// # Panics
+    /// If `i` is out of range ([`Sweep::try_run_point`] returns an error instead); every point
+    /// in range was validated by [`Sweep::new`].
     pub fn run_point(&self, i: usize) -> Vec<SweepRow> {
-        let s = self.scenario(i).expect("every point was validated in Sweep::new");
-        let mut sim = Simulation::with_options(s, SimOptions { record: false }).expect("validated");
+        self.try_run_point(i).unwrap_or_else(|e| panic!("sweep point {i}: {e}"))
+    }
+
+    /// Runs point `i`, or says why it cannot (out of range).
+    pub fn try_run_point(&self, i: usize) -> Result<Vec<SweepRow>, ConfigError> {
+        let s = self.scenario(i)?;
+        let mut sim = Simulation::with_options(s, SimOptions { record: false })?;
         sim.run();
         let values = self.point(i);
-        sim.metrics()
+        let rows = sim
+            .metrics()
             .into_iter()
             .map(|m| SweepRow {
                 index: i,
@@ -401,7 +501,8 @@ impl Sweep {
                 status: m.status.clone(),
                 metrics: self.row_metrics(&m),
             })
-            .collect()
+            .collect();
+        Ok(rows)
     }
 
     /// A loop's metrics as the values of [`Sweep::metric_columns`].
@@ -450,11 +551,26 @@ impl Sweep {
     pub fn shard(&self, k: usize, n: usize) -> impl Iterator<Item = usize> {
         (k..self.len()).step_by(n.max(1))
     }
+
+    /// How many points shard `k` of `n` has.
+    pub fn shard_len(&self, k: usize, n: usize) -> usize {
+        let n = n.max(1);
+        if k >= self.len() {
+            0
+        } else {
+            (self.len() - k).div_ceil(n)
+        }
+    }
 }
 
 /// Parses a sweep spec from JSON text. `base` may be a preset name (`"case1"`) instead of a
 /// scenario. Errors name the field path, as for a scenario.
+///
+/// A leading byte-order mark is accepted; nesting and list lengths are checked on the text
+/// before it is parsed ([`crate::input::check_shape`]).
 pub fn spec_from_json(text: &str) -> Result<SweepSpec, ConfigError> {
+    let text = crate::input::strip_bom(text);
+    crate::input::check_shape(text, crate::input::Doc::SweepSpec)?;
     let v: Value = serde_json::from_str(text).map_err(|e| err("", e.to_string()))?;
     spec_from_value(v)
 }
@@ -488,67 +604,6 @@ pub fn run_parallel(sweep: &Sweep, points: &[usize], progress: impl Fn() + Sync)
         .into_iter()
         .flatten()
         .collect()
-}
-
-/// Joins shard CSVs (each with the same header) into one, ordered by grid index; checks that
-/// no point is missing or repeated. `expected_points`, when known (from the spec), is checked
-/// too; otherwise the indices must run from 0 without a gap.
-pub fn merge(shards: &[String], expected_points: Option<usize>) -> Result<String, String> {
-    let mut header: Option<&str> = None;
-    let mut rows: Vec<(usize, usize, &str)> = Vec::new();
-    for (s, text) in shards.iter().enumerate() {
-        let mut lines = text.lines();
-        let h = lines.next().ok_or_else(|| format!("shard {s} is empty"))?;
-        match header {
-            None => header = Some(h),
-            Some(h0) if h0 != h => return Err(format!("shard {s} has a different header from shard 0")),
-            _ => {}
-        }
-        for (n, line) in lines.enumerate() {
-            if line.is_empty() {
-                continue;
-            }
-            let idx = line
-                .split(',')
-                .next()
-                .and_then(|x| x.parse::<usize>().ok())
-                .ok_or_else(|| format!("shard {s} line {}: no grid index", n + 2))?;
-            rows.push((idx, rows.len(), line));
-        }
-    }
-    let header = header.ok_or("no shards given")?;
-    // Stable by index, keeping each point's loop order.
-    rows.sort_by_key(|r| (r.0, r.1));
-    let mut per_point: Vec<usize> = Vec::new();
-    for r in &rows {
-        if r.0 >= per_point.len() {
-            per_point.resize(r.0 + 1, 0);
-        }
-        per_point[r.0] += 1;
-    }
-    let n_points = expected_points.unwrap_or(per_point.len());
-    if per_point.len() > n_points {
-        return Err(format!("grid index {} is beyond the {n_points} points of the sweep", per_point.len() - 1));
-    }
-    per_point.resize(n_points, 0);
-    if let Some(i) = per_point.iter().position(|c| *c == 0) {
-        return Err(format!("point {i} is missing: is a shard missing?"));
-    }
-    let want = per_point[0];
-    if let Some(i) = per_point.iter().position(|c| *c != want) {
-        return Err(format!(
-            "point {i} has {} rows, point 0 has {want}: a shard was given twice or is incomplete",
-            per_point[i]
-        ));
-    }
-    let mut out = String::with_capacity(rows.iter().map(|r| r.2.len() + 1).sum::<usize>() + header.len() + 1);
-    out.push_str(header);
-    out.push('\n');
-    for r in rows {
-        out.push_str(r.2);
-        out.push('\n');
-    }
-    Ok(out)
 }
 
 #[cfg(test)]
@@ -630,16 +685,5 @@ mod tests {
         sp.metrics = Some(vec!["speed".into()]);
         assert!(Sweep::new(sp).unwrap_err().to_string().starts_with("metrics[0]: unknown metric \"speed\""));
         assert_eq!(Sweep::new(spec(vec![])).unwrap_err().to_string(), "axes: must list one or two axes, got 0");
-    }
-
-    #[test]
-    fn merge_checks_completeness() {
-        let h = "index,a,loop".to_string();
-        let a = format!("{h}\n0,1,x\n2,3,x\n");
-        let b = format!("{h}\n1,2,x\n");
-        assert_eq!(merge(&[a.clone(), b.clone()], Some(3)).unwrap(), format!("{h}\n0,1,x\n1,2,x\n2,3,x\n"));
-        assert!(merge(std::slice::from_ref(&a), Some(3)).unwrap_err().contains("point 1 is missing"));
-        assert!(merge(&[a.clone(), b.clone(), b.clone()], None).unwrap_err().contains("point 1 has 2 rows"));
-        assert!(merge(&[a, "index,b,loop\n1,2,x\n".into()], None).unwrap_err().contains("different header"));
     }
 }

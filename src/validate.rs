@@ -71,8 +71,37 @@ impl Check<'_> {
     }
 }
 
-/// Checks every field of `s`.
+/// Config path prefixes whose checks combine several fields: `t_end / dt` steps, the control
+/// period against `dt` and `t_end` (and, when recording, the recorder's size, which no sweep
+/// checks). Every other field's check depends on that field alone: sweeps rely on this to
+/// validate each axis value once instead of every grid point (see `sweep::Sweep::new`). A new
+/// check that combines fields must list its fields here.
+pub const COMBINED_CHECKS: [&str; 2] = ["integrator.", "recorder."];
+
+/// What [`validate_with`] checks beyond the fields themselves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Checks {
+    /// The run keeps trajectories: refuse recorders above [`MAX_RECORDED_VALUES`]. A
+    /// metrics-only run (a sweep's) allocates no recorder, so this does not apply to it.
+    pub record: bool,
+    /// Compute the warnings (step above a block's stability limit). They cost a scan of each
+    /// block's stability region, ~0.3 ms per loop: sweeps, which never show them, skip them.
+    pub warnings: bool,
+}
+
+impl Default for Checks {
+    fn default() -> Self {
+        Self { record: true, warnings: true }
+    }
+}
+
+/// Checks every field of `s`, with the recorder limit and the warnings.
 pub fn validate(s: &Scenario) -> Report {
+    validate_with(s, Checks::default())
+}
+
+/// Checks every field of `s`; `checks` says what else.
+pub fn validate_with(s: &Scenario, checks: Checks) -> Report {
     let mut errors = Vec::new();
     let mut c = Check { errors: &mut errors };
 
@@ -218,13 +247,17 @@ pub fn validate(s: &Scenario) -> Report {
     }
 
     let mut warnings = Vec::new();
-    if errors.is_empty() {
+    if errors.is_empty() && (checks.record || checks.warnings) {
         let n_steps = steps.unwrap_or(0);
         let every = s.recorder.every;
         let mut values: u64 = 0;
         for l in &s.loops {
             let lp = build_loop(s, l, n_steps, false);
-            values += Recorder::samples_for(n_steps, every) * lp.channel_names().len() as u64;
+            values = values
+                .saturating_add(Recorder::samples_for(n_steps, every).saturating_mul(lp.channel_names().len() as u64));
+            if !checks.warnings {
+                continue;
+            }
             for rate in lp.rates() {
                 let limit = step_limit(s.integrator.method, rate.re, rate.im);
                 if s.integrator.dt > limit {
@@ -242,7 +275,7 @@ pub fn validate(s: &Scenario) -> Report {
                 }
             }
         }
-        if values > MAX_RECORDED_VALUES {
+        if checks.record && values > MAX_RECORDED_VALUES {
             let per_every = values as f64 * every as f64;
             let need = (per_every / MAX_RECORDED_VALUES as f64).ceil() as u64;
             errors.push(ConfigError {

@@ -3,6 +3,7 @@
 
 use rov_sim::config::Scenario;
 use rov_sim::sweep::{self, Axis, AxisValues, Sweep, SweepSpec};
+#[cfg(feature = "cli")]
 use rov_sim::{SimOptions, Simulation};
 use std::process::Command;
 
@@ -55,9 +56,23 @@ fn parallel_equals_sequential() {
     let sw = Sweep::new(spec).unwrap();
     assert_eq!(sw.metric_columns(), ["iae_x", "iae_y", "iae_psi", "kappa1"]);
     let points: Vec<usize> = (0..sw.len()).collect();
-    let par = sweep::run_parallel(&sw, &points, || {});
     let seq: Vec<_> = points.iter().flat_map(|&i| sw.run_point(i)).collect();
+    let mut par = Vec::new();
+    sweep::run::run_ordered::<rov_sim::ConfigError>(
+        &sw,
+        |j| j,
+        sw.len(),
+        2,
+        2,
+        |_, rows| {
+            par.extend(rows);
+            Ok(())
+        },
+    )
+    .unwrap();
     assert_eq!(par, seq);
+    #[cfg(feature = "parallel")]
+    assert_eq!(sweep::run_parallel(&sw, &points, || {}), seq);
     // Loops come in the base's order, only those asked for; κ1 exists only for the proposed.
     assert_eq!(par[0].loop_id, "proposed_ftdo");
     assert_eq!(par[1].loop_id, "traditional_bsmc");
@@ -65,10 +80,12 @@ fn parallel_equals_sequential() {
     assert_eq!(par[1].metrics[3], None);
 }
 
+#[cfg(feature = "cli")]
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rov-sim"))
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn sharded_and_merged_equals_unsharded() {
     let dir = std::env::temp_dir().join(format!("rov-sweep-{}", std::process::id()));
@@ -113,9 +130,10 @@ fn sharded_and_merged_equals_unsharded() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("is missing"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is in no shard: is a shard missing"));
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn bad_axes_get_config_style_errors() {
     let dir = std::env::temp_dir().join(format!("rov-sweep-bad-{}", std::process::id()));
@@ -144,4 +162,72 @@ fn bad_axes_get_config_style_errors() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(expected), "{spec}\n  gave: {err}\n  want: {expected}");
     }
+}
+
+fn lin(path: &str, start: f64, stop: f64, num: u32) -> Axis {
+    Axis { path: path.into(), values: AxisValues::Linspace(sweep::Span { start, stop, num }) }
+}
+
+#[test]
+fn a_million_point_grid_validates_once_per_axis_value() {
+    let spec = SweepSpec {
+        base: Scenario::paper_case(1),
+        axes: vec![lin("plant.model_error", 0.0, 1.0, 1000), lin("disturbance.scale", 0.0, 4.0, 1000)],
+        loops: None,
+        metrics: None,
+    };
+    let mut calls = Vec::new();
+    let sw = Sweep::with_progress(spec, |done, total| calls.push((done, total))).unwrap();
+    assert_eq!(sw.len(), 1_000_000);
+    assert_eq!(calls.len(), 2000, "one validation per axis value");
+    assert_eq!(calls.last(), Some(&(2000, 2000)));
+    // A bad value anywhere on an axis is still found, and named with its point.
+    let spec = SweepSpec {
+        base: Scenario::paper_case(1),
+        axes: vec![lin("plant.model_error", 0.0, 1.0, 1000), lin("loops[0].observer.beta1", 0.6, 1.0, 1000)],
+        loops: None,
+        metrics: None,
+    };
+    let e = Sweep::new(spec).unwrap_err();
+    assert_eq!(e.to_string(), "loops[0].observer.beta1: must be in (0.5, 1), got 1 (sweep point 999: plant.model_error = 0, loops[0].observer.beta1 = 1)");
+}
+
+#[test]
+fn axes_whose_checks_combine_validate_every_point() {
+    // Each dt and each t_end is fine alone; 200 s at 10 µs is 2·10⁷ steps, above the limit.
+    let spec = SweepSpec {
+        base: Scenario::paper_case(1),
+        axes: vec![
+            Axis { path: "integrator.dt".into(), values: AxisValues::List(vec![1e-3, 1e-5]) },
+            Axis { path: "integrator.t_end".into(), values: AxisValues::List(vec![1.0, 200.0]) },
+        ],
+        loops: None,
+        metrics: None,
+    };
+    let mut calls = 0;
+    let e = Sweep::with_progress(spec.clone(), |_, total| {
+        calls += 1;
+        assert_eq!(total, 4);
+    })
+    .unwrap_err();
+    assert_eq!(calls, 3, "points 0, 1 and 2 pass, point 3 fails");
+    assert!(e.to_string().starts_with("integrator.dt: t_end / dt = 20000000 steps; at most 10000000"), "{e}");
+    assert!(e.to_string().ends_with("(sweep point 3: integrator.dt = 0.00001, integrator.t_end = 200)"), "{e}");
+}
+
+#[test]
+fn a_metrics_only_sweep_ignores_the_recorder_limit() {
+    let mut base = Scenario::paper_case(1);
+    base.integrator.dt = 1e-4;
+    base.integrator.t_end = 700.0;
+    base.recorder.every = 1;
+    assert!(rov_sim::validate::validate(&base).errors.iter().any(|e| e.path == "recorder.every"));
+    assert!(Simulation::with_options(base.clone(), SimOptions { record: false }).is_ok());
+    let spec = SweepSpec {
+        base,
+        axes: vec![Axis { path: "plant.model_error".into(), values: AxisValues::List(vec![0.1, 0.2]) }],
+        loops: None,
+        metrics: None,
+    };
+    assert_eq!(Sweep::new(spec).unwrap().len(), 2);
 }

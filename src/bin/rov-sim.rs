@@ -1,21 +1,44 @@
 //! `rov-sim`: the command-line face of the core. Parses arguments, calls the library, prints.
-//! Exit codes: 0 done, 1 I/O error, 2 bad input, 3 a loop diverged (results still written).
+//!
+//! Exit codes:
+//! - **0** done;
+//! - **1** an I/O error writing a result or standard output — disk full (ENOSPC), file too
+//!   large (EFBIG, e.g. under `ulimit -f`), broken pipe (EPIPE, e.g. `| head`), permission
+//!   denied; the message names the file. Outputs are then as `rov_sim::output` guarantees:
+//!   the previous complete result, or an `INCOMPLETE` file / a `NAME.partial`;
+//! - **2** bad input — arguments, or a config, spec or shard file that is unreadable, too
+//!   large, not UTF-8, not JSON or invalid (the message names the file, field or line); also a
+//!   partial sweep output that is not this sweep's, or that exists without `--resume`;
+//! - **3** a loop diverged (`run`); everything computed before is written;
+//! - **4** the output is being written by another rov-sim process (the message names it and
+//!   gives its PID).
+//!
+//! Any other code (101: a panic) is a bug.
 
 use clap::{Parser, Subcommand, ValueEnum};
 use rov_sim::claims;
 use rov_sim::config::{self, Scenario};
 use rov_sim::control::Compensation;
+use rov_sim::input::{self, MAX_SCENARIO_BYTES, MAX_SPEC_BYTES};
+use rov_sim::output::{self, OutputDir, OutputError};
 use rov_sim::report;
-use rov_sim::sweep;
+use rov_sim::sweep::{self, merge::MergeError, stream::StreamError};
 use rov_sim::{SimOptions, Simulation, Status};
-use std::path::PathBuf;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+/// `--threads` may be at most this many times the cores: more only adds switching (and
+/// 2000 threads take seconds to spawn).
+const THREADS_PER_CORE: usize = 4;
 
 #[derive(Parser)]
 #[command(
     name = "rov-sim",
     version,
-    about = "Underwater-vehicle trajectory tracking: FTDO + command-filtered backstepping SMC (Luo et al. 2023, DOI 10.3404/j.issn.1672-7649.2023.24.020)"
+    about = "Underwater-vehicle trajectory tracking: FTDO + command-filtered backstepping SMC (Luo et al. 2023, DOI 10.3404/j.issn.1672-7649.2023.24.020)",
+    after_help = "Exit codes: 0 done, 1 I/O error writing output, 2 bad input, 3 a loop diverged, 4 output locked by another rov-sim."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -44,45 +67,55 @@ enum Command {
         #[arg(long, value_enum, default_value = "literal")]
         compensation: Reading,
     },
-    /// Run a scenario file; write DIR/<loop-id>.csv per loop and DIR/metrics.json.
+    /// Run a scenario file; write DIR/<loop-id>.csv per loop and DIR/metrics.json (last).
     Run {
-        /// Scenario JSON (see `rov-sim preset case1`).
+        /// Scenario JSON (see `rov-sim preset case1`), at most 1 MiB.
         #[arg(long)]
         config: PathBuf,
-        /// Output directory (created if missing).
+        /// Output directory (created if missing; locked while written; the previous result's
+        /// stale loop CSVs are removed).
         #[arg(long)]
         out: PathBuf,
         /// Keep every K-th step in the CSVs (1 keeps every step); overrides recorder.every.
         #[arg(long)]
         every: Option<u64>,
     },
-    /// Run a parameter sweep on all cores; write one CSV row per grid point and loop.
+    /// Run a parameter sweep on all cores; stream one CSV row per grid point and loop.
     Sweep {
         /// Sweep spec JSON: {"base": scenario or preset name, "axes": [{"path", "values"}], "loops"?, "metrics"?}.
         #[arg(long)]
         spec: PathBuf,
-        /// Output CSV.
+        /// Output CSV, written as OUT.partial while running and renamed at the end. Each shard
+        /// needs its own.
         #[arg(long)]
         out: PathBuf,
         /// Run only shard I of N (round-robin over grid points), e.g. 0/4; join with `merge`.
         #[arg(long, value_parser = parse_shard)]
         shard: Option<(usize, usize)>,
-        /// Worker threads (default: all cores).
+        /// Continue OUT.partial left by an interrupted run of the same spec and shard (starts
+        /// afresh when there is none).
+        #[arg(long)]
+        resume: bool,
+        /// Worker threads (default: all cores; at most 4 × the cores).
         #[arg(long)]
         threads: Option<usize>,
-        /// No progress bar.
+        /// No progress bar or progress lines.
         #[arg(long)]
         quiet: bool,
+        /// When standard error is not a terminal (a cluster job's log), a progress line with
+        /// the rate and the time left every SECS seconds.
+        #[arg(long, value_name = "SECS", default_value_t = 30.0, value_parser = parse_secs)]
+        progress_every: f64,
     },
-    /// Join sweep shard CSVs into one, in grid order, checking that no point is missing.
+    /// Join sweep shard CSVs into one, in grid order, checking every row against the spec.
     Merge {
         /// Output CSV.
         #[arg(long)]
         out: PathBuf,
-        /// The sweep spec, to check the number of points (recommended).
+        /// The sweep spec the shards were run from.
         #[arg(long)]
-        spec: Option<PathBuf>,
-        /// Shard CSVs written by `sweep --shard`.
+        spec: PathBuf,
+        /// Shard CSVs written by `sweep --shard`, in any order.
         #[arg(required = true)]
         shards: Vec<PathBuf>,
     },
@@ -91,6 +124,13 @@ enum Command {
         /// One of: case1, case2, figure_eight, line.
         name: String,
     },
+}
+
+fn parse_secs(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.0..=1e6).contains(&x) => Ok(x),
+        _ => Err(format!("expected seconds from 0 to 1e6, got {s:?}")),
+    }
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
@@ -103,20 +143,136 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     Ok((i, n))
 }
 
-fn read_sweep(path: &std::path::Path) -> Result<sweep::Sweep, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let spec = sweep::spec_from_json(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    sweep::Sweep::new(spec).map_err(|e| format!("{}: {e}", path.display()))
+/// How a command failed; each has its exit code (see the module docs).
+enum Fail {
+    Io(String),
+    Input(String),
+    Busy(String),
 }
 
-fn bad_input(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("rov-sim: {msg}");
-    ExitCode::from(2)
+impl Fail {
+    fn code(&self) -> u8 {
+        match self {
+            Fail::Io(_) => 1,
+            Fail::Input(_) => 2,
+            Fail::Busy(_) => 4,
+        }
+    }
+
+    fn message(&self) -> &str {
+        match self {
+            Fail::Io(m) | Fail::Input(m) | Fail::Busy(m) => m,
+        }
+    }
+}
+
+impl From<OutputError> for Fail {
+    fn from(e: OutputError) -> Self {
+        if e.is_busy() {
+            Fail::Busy(e.to_string())
+        } else {
+            Fail::Io(format!("writing {e}"))
+        }
+    }
+}
+
+/// Standard output, with errors (EPIPE, ENOSPC) returned instead of panicking.
+fn print(text: &str) -> Result<(), Fail> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|_| out.flush())
+        .map_err(|e| Fail::Io(format!("writing to standard output: {e}")))
+}
+
+/// A line on standard error; a failure to write it is ignored (there is nowhere to say so).
+fn say(msg: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "rov-sim: {msg}");
+}
+
+/// Reads a JSON input of at most `cap` bytes as text.
+fn read_input(path: &Path, cap: u64, what: &str) -> Result<String, Fail> {
+    let bad = |m: String| Fail::Input(format!("{}: {m}", path.display()));
+    let f = std::fs::File::open(path).map_err(|e| Fail::Input(format!("cannot read {}: {e}", path.display())))?;
+    if f.metadata().is_ok_and(|m| m.is_dir()) {
+        return Err(bad("is a directory, not a file".into()));
+    }
+    let bytes = input::read_capped(f, cap, what).map_err(bad)?;
+    input::decode(&bytes).map(str::to_string).map_err(bad)
+}
+
+fn read_sweep(path: &Path, quiet: bool) -> Result<sweep::Sweep, Fail> {
+    let text = read_input(path, MAX_SPEC_BYTES, "a sweep spec")?;
+    let bad = |e: rov_sim::ConfigError| Fail::Input(format!("{}: {e}", path.display()));
+    let spec = sweep::spec_from_json(&text).map_err(bad)?;
+    let bar = indicatif::ProgressBar::hidden();
+    let sw = sweep::Sweep::with_progress(spec, |done, total| {
+        if done == 1 && total >= 10_000 && !quiet {
+            bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            bar.set_length(total as u64);
+            bar.set_style(bar_style("validating"));
+        }
+        bar.set_position(done as u64);
+    });
+    bar.finish_and_clear();
+    sw.map_err(bad)
+}
+
+fn bar_style(what: &str) -> indicatif::ProgressStyle {
+    indicatif::ProgressStyle::with_template(&format!("{{bar:40}} {{pos}}/{{len}} {what}, {{per_sec}}, eta {{eta}}"))
+        .expect("a valid template")
+}
+
+fn threads_for(asked: Option<usize>) -> Result<usize, Fail> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let max = THREADS_PER_CORE * cores;
+    match asked {
+        None => Ok(cores),
+        Some(n) if (1..=max).contains(&n) => Ok(n),
+        Some(n) => Err(Fail::Input(format!(
+            "--threads: must be 1 to {max} ({THREADS_PER_CORE} × the {cores} cores here), got {n}"
+        ))),
+    }
+}
+
+/// A file-size limit (`ulimit -f`) sends SIGXFSZ, which kills the process by default; ignored,
+/// the write fails with EFBIG and gets a message like any I/O error.
+fn ignore_sigxfsz() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_IGN at start-up, before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
+}
+
+/// Raises the soft limit on open files towards `want` (a merge keeps every shard open).
+fn allow_open_files(want: usize) {
+    #[cfg(unix)]
+    // SAFETY: getrlimit/setrlimit on a local struct.
+    unsafe {
+        let mut r = libc::rlimit { rlim_cur: 0, rlim_max: 0 };
+        if libc::getrlimit(libc::RLIMIT_NOFILE, &mut r) == 0 && (r.rlim_cur as u128) < want as u128 {
+            r.rlim_cur = r.rlim_max.min(want as libc::rlim_t);
+            libc::setrlimit(libc::RLIMIT_NOFILE, &r);
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = want;
 }
 
 fn main() -> ExitCode {
+    ignore_sigxfsz();
     let cli = Cli::parse();
-    match cli.command {
+    match run(cli.command) {
+        Ok(code) => code,
+        Err(f) => {
+            say(f.message());
+            ExitCode::from(f.code())
+        }
+    }
+}
+
+fn run(command: Command) -> Result<ExitCode, Fail> {
+    match command {
         Command::Compare { case, json, compensation } => {
             let reading = match compensation {
                 Reading::Literal => Compensation::Literal,
@@ -124,133 +280,186 @@ fn main() -> ExitCode {
             };
             let r = claims::check(case, reading);
             if json {
-                println!("{}", serde_json::to_string_pretty(&r).expect("serialisable"));
+                print(&(serde_json::to_string_pretty(&r).expect("a report serialises") + "\n"))?;
             } else {
                 let s = claims::case_scenario(case, reading);
-                println!(
-                    "{} — {} dt = {} s, T = {} s\n",
+                print(&format!(
+                    "{} — {} dt = {} s, T = {} s\n\n{}\n{}",
                     s.name,
                     s.integrator.method.label(),
                     s.integrator.dt,
-                    s.integrator.t_end
-                );
-                println!("{}", report::metrics_table(if case == 1 { &r.case1 } else { &r.case2 }));
-                print!("{}", report::claims_text(&r));
+                    s.integrator.t_end,
+                    report::metrics_table(if case == 1 { &r.case1 } else { &r.case2 }),
+                    report::claims_text(&r)
+                ))?;
             }
-            ExitCode::SUCCESS
+            Ok(ExitCode::SUCCESS)
         }
         Command::Run { config, out, every } => {
-            let text = match std::fs::read_to_string(&config) {
-                Ok(t) => t,
-                Err(e) => return bad_input(format!("cannot read {}: {e}", config.display())),
-            };
-            let mut scenario = match config::from_json(&text) {
-                Ok(s) => s,
-                Err(e) => return bad_input(format!("{}: {e}", config.display())),
-            };
+            let text = read_input(&config, MAX_SCENARIO_BYTES, "a scenario file")?;
+            let bad = |e: rov_sim::ConfigError| Fail::Input(format!("{}: {e}", config.display()));
+            let mut scenario = config::from_json(&text).map_err(bad)?;
             if let Some(k) = every {
                 scenario.recorder.every = k;
             }
-            let mut sim = match Simulation::with_options(scenario, SimOptions { record: true }) {
-                Ok(s) => s,
-                Err(e) => return bad_input(format!("{}: {e}", config.display())),
-            };
+            let mut sim = Simulation::with_options(scenario, SimOptions { record: true }).map_err(bad)?;
             for w in sim.warnings() {
-                eprintln!("rov-sim: warning: {w}");
+                say(&format!("warning: {w}"));
             }
+            // Locked before the run: a second writer is refused before it computes anything.
+            let dir = OutputDir::open(&out)?;
             let status = sim.run();
-            match report::write_outputs(&sim, &out) {
-                Ok(files) => {
-                    for f in files {
-                        println!("wrote {}", f.display());
-                    }
-                }
-                Err(e) => {
-                    eprintln!("rov-sim: writing {}: {e}", out.display());
-                    return ExitCode::from(1);
-                }
-            }
-            println!("{}", report::metrics_table(&sim.metrics()));
+            let files = report::write_outputs_to(&sim, dir)?;
+            let mut text: String = files.iter().map(|f| format!("wrote {}\n", f.display())).collect();
+            text += &report::metrics_table(&sim.metrics());
+            text.push('\n');
+            print(&text)?;
             match status {
                 Status::Diverged { t, cause } => {
-                    eprintln!("rov-sim: diverged at t = {t} s: {cause}");
-                    ExitCode::from(3)
+                    say(&format!("diverged at t = {t} s: {cause}"));
+                    Ok(ExitCode::from(3))
                 }
-                _ => ExitCode::SUCCESS,
+                _ => Ok(ExitCode::SUCCESS),
             }
         }
-        Command::Sweep { spec, out, shard, threads, quiet } => {
-            let sw = match read_sweep(&spec) {
-                Ok(s) => s,
-                Err(e) => return bad_input(e),
-            };
-            if let Some(n) = threads {
-                if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
-                    return bad_input(format!("--threads: {e}"));
-                }
-            }
-            let (k, n) = shard.unwrap_or((0, 1));
-            let points: Vec<usize> = sw.shard(k, n).collect();
-            let bar =
-                if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(points.len() as u64) };
-            bar.set_style(
-                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points, {per_sec}, eta {eta}")
-                    .expect("valid template"),
-            );
-            let t0 = std::time::Instant::now();
-            let rows = sweep::run_parallel(&sw, &points, || bar.inc(1));
-            bar.finish_and_clear();
-            let mut text = sw.csv_header();
-            text.push('\n');
-            for r in &rows {
-                text.push_str(&sw.csv_line(r));
-                text.push('\n');
-            }
-            if let Err(e) = std::fs::write(&out, text) {
-                eprintln!("rov-sim: writing {}: {e}", out.display());
-                return ExitCode::from(1);
-            }
+        Command::Sweep { spec, out, shard, resume, threads, quiet, progress_every } => {
+            let threads = threads_for(threads)?;
+            let sw = read_sweep(&spec, quiet)?;
+            let shard = shard.unwrap_or((0, 1));
+            let t0 = Instant::now();
+            let mut progress = Reporter::new(quiet, Duration::from_secs_f64(progress_every));
+            let summary = sweep::stream::write_csv(&sw, shard, &out, threads, resume, |p| progress.update(p)).map_err(
+                |e| match e {
+                    StreamError::Output(e) => Fail::from(e),
+                    StreamError::Partial { path, message } => Fail::Input(format!(
+                        "{}: {message}{}",
+                        path.display(),
+                        if resume { "" } else { " (pass --resume to continue it)" }
+                    )),
+                    StreamError::Point(e) => Fail::Input(format!("{}: {e}", spec.display())),
+                },
+            )?;
+            progress.finish();
             let secs = t0.elapsed().as_secs_f64();
-            eprintln!(
-                "rov-sim: {} points × {} loops = {} runs in {secs:.2} s ({:.1} runs/s) → {}",
-                points.len(),
-                rows.len() / points.len().max(1),
-                rows.len(),
-                rows.len() as f64 / secs,
-                out.display()
-            );
-            ExitCode::SUCCESS
+            let ran = summary.rows - summary.resumed * sw.loop_ids().len();
+            say(&format!(
+                "{} points × {} loops = {} runs{} in {secs:.2} s ({:.1} runs/s) → {}",
+                summary.points,
+                sw.loop_ids().len(),
+                summary.rows,
+                if summary.resumed > 0 { format!(" ({} points resumed)", summary.resumed) } else { String::new() },
+                ran as f64 / secs,
+                summary.path.display()
+            ));
+            Ok(ExitCode::SUCCESS)
         }
         Command::Merge { out, spec, shards } => {
-            let expected = match spec.as_deref().map(read_sweep) {
-                Some(Ok(s)) => Some(s.len()),
-                Some(Err(e)) => return bad_input(e),
-                None => None,
-            };
-            let mut texts = Vec::new();
+            let sw = read_sweep(&spec, true)?;
+            allow_open_files(shards.len() + 64);
+            let mut readers = Vec::with_capacity(shards.len());
             for p in &shards {
-                match std::fs::read_to_string(p) {
-                    Ok(t) => texts.push(t),
-                    Err(e) => return bad_input(format!("cannot read {}: {e}", p.display())),
-                }
+                let f = std::fs::File::open(p).map_err(|e| Fail::Input(format!("cannot read {}: {e}", p.display())))?;
+                readers.push((p.display().to_string(), std::io::BufReader::new(f)));
             }
-            match sweep::merge(&texts, expected) {
-                Ok(text) => {
-                    if let Err(e) = std::fs::write(&out, text) {
-                        eprintln!("rov-sim: writing {}: {e}", out.display());
-                        return ExitCode::from(1);
-                    }
-                    ExitCode::SUCCESS
+            let mut refused = None;
+            let mut summary = None;
+            let written = output::write_file_atomic(&out, |w| match sweep::merge::merge(&sw, readers, w) {
+                Ok(s) => {
+                    summary = Some(s);
+                    Ok(())
                 }
-                Err(e) => bad_input(e),
+                Err(MergeError::Write(e)) => Err(e),
+                Err(e) => {
+                    refused = Some(e);
+                    Err(std::io::Error::other("merge refused"))
+                }
+            });
+            if let Some(e) = refused {
+                return Err(Fail::Input(e.to_string()));
             }
+            written?;
+            let s = summary.expect("a merge that wrote its output has a summary");
+            say(&format!(
+                "merged {} shard(s): {} points × {} loops = {} rows → {}",
+                shards.len(),
+                s.points,
+                sw.loop_ids().len(),
+                s.rows,
+                out.display()
+            ));
+            Ok(ExitCode::SUCCESS)
         }
         Command::Preset { name } => match Scenario::preset(&name) {
             Some(s) => {
-                println!("{}", s.to_json());
-                ExitCode::SUCCESS
+                print(&(s.to_json() + "\n"))?;
+                Ok(ExitCode::SUCCESS)
             }
-            None => bad_input(format!("unknown preset {name:?}; choose one of {}", Scenario::PRESETS.join(", "))),
+            None => {
+                Err(Fail::Input(format!("unknown preset {name:?}; choose one of {}", Scenario::PRESETS.join(", "))))
+            }
         },
     }
+}
+
+/// Progress of a sweep: a bar on a terminal; elsewhere (a cluster job's log) a line every
+/// `every` with the rate and the time left.
+struct Reporter {
+    bar: Option<indicatif::ProgressBar>,
+    lines: bool,
+    every: Duration,
+    t0: Instant,
+    last_line: Instant,
+    latest: Option<sweep::stream::Progress>,
+}
+
+impl Reporter {
+    fn new(quiet: bool, every: Duration) -> Self {
+        let terminal = std::io::stderr().is_terminal();
+        let bar = (!quiet && terminal).then(|| {
+            let b = indicatif::ProgressBar::new(0);
+            b.set_style(bar_style("points"));
+            b
+        });
+        let now = Instant::now();
+        Self { bar, lines: !quiet && !terminal, every, t0: now, last_line: now, latest: None }
+    }
+
+    fn update(&mut self, p: sweep::stream::Progress) {
+        if let Some(b) = &self.bar {
+            if self.latest.is_none() {
+                b.set_length(p.total as u64);
+                b.set_position(p.done as u64);
+                b.reset_eta();
+            } else {
+                b.set_position(p.done as u64);
+            }
+        }
+        if self.latest.is_none() && p.resumed > 0 {
+            say(&format!("resuming: {} of {} points already done", p.resumed, p.total));
+        }
+        self.latest = Some(p);
+        if self.lines && p.done > p.resumed && self.last_line.elapsed() >= self.every {
+            self.last_line = Instant::now();
+            let secs = self.t0.elapsed().as_secs_f64();
+            let rate = (p.done - p.resumed) as f64 / secs;
+            let eta = if rate > 0.0 { format_secs((p.total - p.done) as f64 / rate) } else { "?".into() };
+            say(&format!(
+                "{}/{} points ({:.1} %), {rate:.2} points/s, eta {eta}",
+                p.done,
+                p.total,
+                100.0 * p.done as f64 / p.total.max(1) as f64
+            ));
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+fn format_secs(s: f64) -> String {
+    let s = s.round() as u64;
+    format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
 }

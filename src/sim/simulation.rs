@@ -18,7 +18,7 @@ use crate::reference::Reference;
 use crate::sim::closed_loop::{self, ClosedLoop, Exo, StateVec};
 use crate::sim::integrator::{euler, rk4, BlockRate, Method, Stage};
 use crate::sim::recorder::{Recorder, BASE_CHANNELS, ESTIMATE_CHANNELS};
-use crate::validate::validate;
+use crate::validate::{validate_with, Checks};
 use serde::{Deserialize, Serialize};
 
 /// Where a loop's run stands.
@@ -346,7 +346,8 @@ impl Simulation {
     }
 
     pub fn with_options(scenario: Scenario, opts: SimOptions) -> Result<Self, ConfigError> {
-        let report = validate(&scenario);
+        // A metrics-only run allocates no recorder: its memory limit does not apply.
+        let report = validate_with(&scenario, Checks { record: opts.record, warnings: true });
         if let Some(e) = report.errors.into_iter().next() {
             return Err(e);
         }

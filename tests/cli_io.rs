@@ -1,0 +1,175 @@
+//! The CLI's I/O errors and input sizes (issue 11): a closed pipe or a full disk on standard
+//! output, hostile config files (`/dev/urandom`, a byte-order mark, UTF-16), grids too large
+//! to allocate, `--threads 2000`, and a metrics-only sweep refused for recorder memory it
+//! never uses. Each ends with a message and a documented exit code, never a panic or an
+//! allocation of gigabytes. Only the binary is exercised (`ROV_SIM_BIN` runs an older one).
+
+mod common;
+use common::*;
+use rov_sim::config::Scenario;
+use std::process::Stdio;
+use std::time::Duration;
+
+/// Address space for the tests that check sizes come before memory: 1 GiB (the refused
+/// inputs used to allocate 1.5 GB and more).
+const ADDRESS_SPACE: &str = "-v 1048576";
+
+#[test]
+fn a_closed_pipe_on_stdout_is_an_io_error_not_a_panic() {
+    // `rov-sim compare --case 1 | true`: the reader is gone before the report is printed.
+    let mut child =
+        bin().args(["compare", "--case", "1"]).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("rov-sim: writing to standard output: Broken pipe"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"));
+}
+
+#[test]
+fn a_full_disk_on_stdout_is_an_io_error_not_a_panic() {
+    for args in [&["compare", "--case", "1"][..], &["preset", "case1"][..]] {
+        let full = std::fs::File::create("/dev/full").unwrap();
+        let o = bin().args(args).stdout(full).output().unwrap();
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("writing to standard output: No space left on device"), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn dev_urandom_as_a_config_stops_at_the_size_cap() {
+    let mut child = bin_limited(ADDRESS_SPACE)
+        .args(["run", "--config", "/dev/urandom", "--out"])
+        .arg(tmpdir("urandom").join("o"))
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let status = wait_at_most(&mut child, Duration::from_secs(60), "run --config /dev/urandom");
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert_eq!(status.code(), Some(2), "{err}");
+    assert!(err.contains("/dev/urandom: is larger than 1048576 bytes, the most a scenario file may be"), "{err}");
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted_and_utf16_is_named() {
+    let dir = tmpdir("bom");
+    let mut s = Scenario::paper_case(1);
+    s.integrator.t_end = 0.5;
+    let cfg = dir.join("bom.json");
+    std::fs::write(&cfg, format!("\u{feff}{}", s.to_json())).unwrap();
+    let o = bin().args(["run", "--config"]).arg(&cfg).arg("--out").arg(dir.join("o")).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let utf16: Vec<u8> =
+        [0xFF, 0xFE].into_iter().chain(s.to_json().encode_utf16().flat_map(u16::to_le_bytes)).collect();
+    std::fs::write(&cfg, utf16).unwrap();
+    let o = bin().args(["run", "--config"]).arg(&cfg).arg("--out").arg(dir.join("o2")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("is UTF-16 text"), "{}", stderr(&o));
+    let spec = dir.join("spec.json");
+    std::fs::write(
+        &spec,
+        "\u{feff}{\"base\": \"case1\", \"axes\": [{\"path\": \"plant.model_error\", \"values\": {\"list\": [0.1]}}]}",
+    )
+    .unwrap();
+    let o = bin()
+        .args(["sweep", "--quiet", "--shard", "1/2", "--spec"])
+        .arg(&spec)
+        .arg("--out")
+        .arg(dir.join("m.csv"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+fn sweep_spec(dir: &std::path::Path, spec: &str) -> std::process::Output {
+    let p = dir.join("spec.json");
+    std::fs::write(&p, spec).unwrap();
+    bin_limited(ADDRESS_SPACE)
+        .args(["sweep", "--quiet", "--spec"])
+        .arg(&p)
+        .arg("--out")
+        .arg(dir.join("o.csv"))
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn grids_too_large_are_refused_before_any_allocation() {
+    let dir = tmpdir("grid-size");
+    let lin = |path: &str, num: u64| {
+        format!(r#"{{"path": "{path}", "values": {{"linspace": {{"start": 0, "stop": 1, "num": {num}}}}}}}"#)
+    };
+    for (axes, want) in [
+        (
+            vec![lin("plant.model_error", 4294967295)],
+            "axes: the grid has 4294967295 points; at most 1000000 are allowed",
+        ),
+        (
+            vec![lin("plant.model_error", 100000000), lin("disturbance.scale", 100000000)],
+            "axes: the grid has 100000000 × 100000000 = 10000000000000000 points",
+        ),
+        // 2¹⁶ × (2¹⁶ + 1) wraps to 2¹⁶ in 32-bit arithmetic, as on wasm32.
+        (
+            vec![lin("plant.model_error", 65536), lin("disturbance.scale", 65537)],
+            "axes: the grid has 65536 × 65537 = 4295032832 points",
+        ),
+    ] {
+        let spec = format!(r#"{{"base": "case1", "axes": [{}]}}"#, axes.join(", "));
+        let o = sweep_spec(&dir, &spec);
+        assert_eq!(o.status.code(), Some(2), "{spec}: {:?} {}", o.status, stderr(&o));
+        assert!(stderr(&o).contains(want), "{}", stderr(&o));
+    }
+    let list = format!(
+        r#"{{"base": "case1", "axes": [{{"path": "plant.model_error", "values": {{"list": [{}]}}}}]}}"#,
+        vec!["0.1"; 1_000_001].join(",")
+    );
+    let o = sweep_spec(&dir, &list);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("axes[0].values.list: must hold at most 1000000 values"), "{}", stderr(&o));
+}
+
+#[test]
+fn threads_are_capped_at_four_per_core() {
+    let dir = tmpdir("threads");
+    let spec = r#"{"base": "case1", "axes": [{"path": "plant.model_error", "values": {"list": [0.1]}}]}"#;
+    std::fs::write(dir.join("spec.json"), spec).unwrap();
+    for n in ["0", "2000"] {
+        let o = bin()
+            .args(["sweep", "--quiet", "--threads", n, "--shard", "1/2", "--spec"])
+            .arg(dir.join("spec.json"))
+            .arg("--out")
+            .arg(dir.join("o.csv"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "--threads {n}: {}", stderr(&o));
+        let cores = std::thread::available_parallelism().unwrap().get();
+        let want = format!("--threads: must be 1 to {} (4 × the {cores} cores here), got {n}", 4 * cores);
+        assert!(stderr(&o).contains(&want), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_metrics_only_sweep_is_not_refused_for_recorder_memory() {
+    // Recording every step of 7·10⁶ would need 7·10⁶ × 34 values per loop, above the
+    // recorder's 2²⁶; a sweep records nothing. (Shard 1/2 of one point runs nothing: the
+    // test is about validation.)
+    let dir = tmpdir("metrics-only");
+    let mut base = Scenario::paper_case(1);
+    base.integrator.dt = 1e-4;
+    base.integrator.t_end = 700.0;
+    base.recorder.every = 1;
+    assert!(rov_sim::validate::validate(&base).errors.iter().any(|e| e.path == "recorder.every"));
+    let spec = serde_json::json!({"base": base, "axes": [{"path": "plant.model_error", "values": {"list": [0.1]}}]});
+    std::fs::write(dir.join("spec.json"), spec.to_string()).unwrap();
+    let o = bin()
+        .args(["sweep", "--quiet", "--shard", "1/2", "--spec"])
+        .arg(dir.join("spec.json"))
+        .arg("--out")
+        .arg(dir.join("o.csv"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.join("o.csv")).unwrap();
+    assert_eq!(text.lines().count(), 1, "the header of an empty shard");
+}
