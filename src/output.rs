@@ -4,9 +4,10 @@
 //! This is the interface the CLI's `run`, `sweep`, `merge` and `tune` write through:
 //!
 //! - [`OutputDir::open`]`(dir)` takes the directory `dir` (created if missing) for one result.
-//!   An exclusive lock — `flock` on `dir/.rov-sim.lock`, which holds the writer's PID and is
-//!   released by the kernel if the writer dies — refuses a second writer with an error naming
-//!   the directory and the holder's PID ([`OutputError::is_busy`]). Temporary files left by a
+//!   An exclusive lock — `flock(2)` on `dir/.rov-sim.lock`, which holds the writer's PID and
+//!   is released by the kernel if the writer dies — refuses a second writer with an error
+//!   naming the directory and the holder's PID ([`OutputError::is_busy`]). (Unix only: on
+//!   other systems outputs are atomic but not locked.) Temporary files left by a
 //!   writer that was killed are removed.
 //! - [`OutputDir::stage`]`(name, |w| …)` writes the file `name` under a hidden temporary name
 //!   beside it (`.NAME.tmp-PID-N`, created exclusively, so never through a planted symlink),
@@ -171,11 +172,12 @@ fn remove_if_present(path: &Path) -> io::Result<()> {
     }
 }
 
-/// An exclusive lock on an output, held until dropped. Uses `flock` through
-/// [`File::try_lock`], so a killed holder never leaves a stale lock.
+/// An exclusive lock on an output, held until dropped. Uses `flock(2)`, so a killed holder
+/// never leaves a stale lock.
 #[derive(Debug)]
 pub struct OutputLock {
-    file: File,
+    /// Held open for the lock's lifetime: closing it releases the `flock`.
+    _file: File,
     path: PathBuf,
 }
 
@@ -183,33 +185,57 @@ impl OutputLock {
     /// Locks `lock_path` (created if missing) for the output `target`, or fails at once with
     /// a busy error naming `target` and the holder's PID.
     pub fn acquire(lock_path: &Path, target: &Path) -> Result<Self, OutputError> {
-        // The holder removes the lock file before releasing it; a process that opened the old
-        // file just before may then lock an unlinked file, so check and retry.
+        let busy = |file: &mut File| {
+            let mut text = String::new();
+            let _ = file.read_to_string(&mut text);
+            OutputError {
+                path: target.to_path_buf(),
+                error: io::Error::new(io::ErrorKind::WouldBlock, Busy { pid: text.trim().parse().ok() }),
+            }
+        };
+        // A new lock file appears already locked and holding the PID: it is written under a
+        // temporary name and hard-linked into place (which fails if another got there
+        // first). The holder removes it before releasing it; a process that opened it just
+        // before may then lock an unlinked file, so every success checks the path still
+        // names the file locked, and tries again if not.
         for _ in 0..32 {
-            let mut file = open_no_follow(lock_path, true).map_err(at(lock_path))?;
-            match file.try_lock() {
-                Ok(()) => {}
-                Err(fs::TryLockError::WouldBlock) => {
-                    let mut text = String::new();
-                    let _ = file.read_to_string(&mut text);
-                    let pid = text.trim().parse().ok();
-                    return Err(OutputError {
-                        path: target.to_path_buf(),
-                        error: io::Error::new(io::ErrorKind::ResourceBusy, Busy { pid }),
-                    });
+            match open_no_follow(lock_path, false) {
+                Ok(mut file) => {
+                    if !try_lock(&file).map_err(at(lock_path))? {
+                        return Err(busy(&mut file));
+                    }
+                    if !same_file(&file, lock_path).map_err(at(lock_path))? {
+                        continue;
+                    }
+                    // Left by a writer that was killed: ours now.
+                    let write_pid = |f: &mut File| -> io::Result<()> {
+                        f.set_len(0)?;
+                        f.seek(SeekFrom::Start(0))?;
+                        writeln!(f, "{}", std::process::id())
+                    };
+                    write_pid(&mut file).map_err(at(lock_path))?;
+                    return Ok(Self { _file: file, path: lock_path.to_path_buf() });
                 }
-                Err(fs::TryLockError::Error(e)) => return Err(at(lock_path)(e)),
+                Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+                Err(e) => return Err(at(lock_path)(e)),
             }
-            if !same_file(&file, lock_path).map_err(at(lock_path))? {
-                continue;
+            let (tmp, mut file) = create_temp(lock_path).map_err(at(lock_path))?;
+            let made = (|| {
+                writeln!(file, "{}", std::process::id())?;
+                if !try_lock(&file)? {
+                    return Err(io::Error::other("a fresh lock file was locked by another process"));
+                }
+                fs::hard_link(&tmp, lock_path)
+            })();
+            let _ = fs::remove_file(&tmp);
+            match made {
+                Ok(()) if same_file(&file, lock_path).map_err(at(lock_path))? => {
+                    return Ok(Self { _file: file, path: lock_path.to_path_buf() });
+                }
+                Ok(()) => continue,
+                Err(e) if matches!(e.kind(), io::ErrorKind::AlreadyExists | io::ErrorKind::NotFound) => continue,
+                Err(e) => return Err(at(lock_path)(e)),
             }
-            let write_pid = |f: &mut File| -> io::Result<()> {
-                f.set_len(0)?;
-                f.seek(SeekFrom::Start(0))?;
-                writeln!(f, "{}", std::process::id())
-            };
-            write_pid(&mut file).map_err(at(lock_path))?;
-            return Ok(Self { file, path: lock_path.to_path_buf() });
         }
         Err(at(lock_path)(io::Error::other("the lock file kept changing; is another process removing it?")))
     }
@@ -217,10 +243,31 @@ impl OutputLock {
 
 impl Drop for OutputLock {
     fn drop(&mut self) {
-        // Unlink while still holding the lock, then release it by closing the file.
+        // Unlink while still holding the lock; closing the file (dropped after this) releases it.
         let _ = fs::remove_file(&self.path);
-        let _ = self.file.unlock();
     }
+}
+
+/// Takes an exclusive `flock` on `file` without waiting: `Ok(false)` when another process
+/// holds it.
+#[cfg(unix)]
+fn try_lock(file: &File) -> io::Result<bool> {
+    use std::os::unix::io::AsRawFd;
+    // SAFETY: flock on a descriptor this File owns; no memory is passed.
+    if unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) } == 0 {
+        return Ok(true);
+    }
+    let e = io::Error::last_os_error();
+    if e.raw_os_error() == Some(libc::EWOULDBLOCK) {
+        Ok(false)
+    } else {
+        Err(e)
+    }
+}
+
+#[cfg(not(unix))]
+fn try_lock(_: &File) -> io::Result<bool> {
+    Ok(true)
 }
 
 /// The lock file for a single output file: `.NAME.lock` beside it.
@@ -278,8 +325,10 @@ fn remove_stale_temps(dir: &Path, only_for: Option<&str>) {
     let Ok(entries) = fs::read_dir(dir) else { return };
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
-        let ours = only_for.is_none_or(|f| name.starts_with(&format!(".{f}.tmp-")));
-        if ours && is_temp_name(&name) {
+        let ours = only_for.map_or(true, |f| name.starts_with(&format!(".{f}.tmp-")));
+        // A lock file being made by another process (see OutputLock::acquire) is not stale.
+        let lock_in_making = name.rfind(".tmp-").is_some_and(|i| name[..i].ends_with(".lock"));
+        if ours && !lock_in_making && is_temp_name(&name) {
             let _ = fs::remove_file(e.path());
         }
     }
@@ -606,6 +655,38 @@ mod tests {
         OutputDir::open(&d).unwrap();
     }
 
+    #[cfg(unix)]
+    #[test]
+    fn at_most_one_holder_under_racing_writers() {
+        use std::sync::atomic::AtomicUsize;
+        let d = tmpdir("race");
+        let (holders, won, busy) = (AtomicUsize::new(0), AtomicUsize::new(0), AtomicUsize::new(0));
+        std::thread::scope(|s| {
+            for _ in 0..8 {
+                s.spawn(|| {
+                    for _ in 0..200 {
+                        match OutputDir::open(&d) {
+                            Ok(o) => {
+                                assert_eq!(holders.fetch_add(1, Ordering::SeqCst), 0, "two holders at once");
+                                std::thread::yield_now();
+                                holders.fetch_sub(1, Ordering::SeqCst);
+                                won.fetch_add(1, Ordering::Relaxed);
+                                drop(o);
+                            }
+                            Err(e) => {
+                                assert!(e.is_busy(), "{e}");
+                                busy.fetch_add(1, Ordering::Relaxed);
+                            }
+                        }
+                    }
+                });
+            }
+        });
+        assert_eq!(won.load(Ordering::Relaxed) + busy.load(Ordering::Relaxed), 1600);
+        assert!(won.load(Ordering::Relaxed) > 0 && busy.load(Ordering::Relaxed) > 0);
+        assert!(names(&d).is_empty(), "{:?}", names(&d));
+    }
+
     #[test]
     fn commit_replaces_the_previous_result_and_removes_its_stale_files() {
         let d = tmpdir("stale");
@@ -635,7 +716,7 @@ mod tests {
         o.stage("b.csv", |w| w.write_all(b"new")).unwrap();
         let e = o.stage("a.csv", |w| {
             w.write_all(b"ne")?;
-            Err(io::Error::new(io::ErrorKind::StorageFull, "disk full"))
+            Err(io::Error::other("disk full"))
         });
         assert!(e.is_err());
         drop(o);

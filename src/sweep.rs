@@ -315,7 +315,7 @@ impl Sweep {
             if a.values.count() == 0 {
                 a.values.values().map_err(|m| err(format!("axes[{k}].values"), m))?;
             }
-            points = points.checked_mul(a.values.count()).unwrap_or(u64::MAX);
+            points = points.saturating_mul(a.values.count());
         }
         if points > MAX_POINTS as u64 {
             let counts: Vec<String> = spec.axes.iter().map(|a| a.values.count().to_string()).collect();
@@ -378,7 +378,7 @@ impl Sweep {
             .collect();
         let loop_ids = ids
             .iter()
-            .filter(|id| spec.loops.as_ref().is_none_or(|sel| sel.iter().any(|s| s == *id)))
+            .filter(|id| spec.loops.as_ref().map_or(true, |sel| sel.iter().any(|s| s == *id)))
             .map(|s| s.to_string())
             .collect();
         let base = serde_json::to_value(&spec.base).map_err(|e| err("base", e.to_string()))?;

@@ -32,7 +32,8 @@ fn run(config: &Path, out: &Path) -> std::process::Output {
 /// naming exactly those loops; nothing else visible.
 fn assert_one_complete_result(out: &Path, s: &Scenario) {
     let steps = (s.integrator.t_end / s.integrator.dt).round() as usize;
-    let rows = steps / s.recorder.every as usize + 1 + usize::from(steps % s.recorder.every as usize != 0);
+    let every = s.recorder.every as usize;
+    let rows = steps / every + 1 + usize::from(steps % every != 0);
     let mut want: Vec<String> = s.loops.iter().map(|l| format!("{}.csv", l.id)).collect();
     want.push("metrics.json".into());
     want.sort();
@@ -65,7 +66,7 @@ fn assert_one_complete_result(out: &Path, s: &Scenario) {
 #[test]
 fn a_second_writer_is_refused_with_the_holders_pid() {
     let dir = tmpdir("out-lock");
-    let long = scenario(60.0, 1);
+    let long = scenario(120.0, 1);
     let cfg = write_config(&dir, "long.json", &long);
     let out = dir.join("out");
     let mut first = bin()
