@@ -6,7 +6,7 @@ PORT ?= 8080
 CARGO ?= cargo
 NPM_CI = npm ci --no-audit --no-fund --prefix www
 
-.PHONY: play site wasm-web wasm-node test test-native test-node test-browser bench bench-wasm compare clean
+.PHONY: play site wasm-web wasm-node test test-native test-node test-browser fuzz bench bench-wasm compare clean
 
 play: site
 	node www/serve.mjs www/dist $(PORT)
@@ -38,6 +38,11 @@ test-node: wasm-node
 test-browser: site
 	$(CARGO) build --release
 	node --test tests/browser/
+
+# The property/fuzz suites at 10⁶ cases each (`make test` runs them at 10⁴).
+FUZZ_CASES ?= 1000000
+fuzz:
+	PROPTEST_CASES=$(FUZZ_CASES) $(CARGO) test --release --test fuzz_config --test fuzz_sweep --test fuzz_shards
 
 bench:
 	$(CARGO) bench --bench step
