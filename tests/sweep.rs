@@ -3,8 +3,8 @@
 
 use rov_sim::config::Scenario;
 use rov_sim::sweep::{self, Axis, AxisValues, Sweep, SweepSpec};
-#[cfg(feature = "cli")]
 use rov_sim::{SimOptions, Simulation};
+#[cfg(feature = "cli")]
 use std::process::Command;
 
 fn bits(v: &[Option<f64>]) -> Vec<Option<u64>> {
