@@ -35,6 +35,8 @@ fn main() {
         let out = dir.join("out.csv");
         let _ = std::fs::remove_file(&out);
         let t0 = Instant::now();
+        // Reaped by wait4 (below), which also gives its peak memory.
+        #[allow(clippy::zombie_processes)]
         let child = std::process::Command::new(&bin)
             .args(["sweep", "--quiet", "--spec"])
             .arg(&spec_path)
