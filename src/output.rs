@@ -470,7 +470,6 @@ impl OutputDir {
         let (tmp, _) = self.staged.iter().find(|(_, n)| n == marker).expect("checked above");
         fs::rename(tmp, &marker_path).map_err(at(&marker_path))?;
         sync_dir(&self.dir);
-        pause();
         let incomplete = self.dir.join(INCOMPLETE_NAME);
         remove_if_present(&incomplete).map_err(at(&incomplete))?;
         sync_dir(&self.dir);

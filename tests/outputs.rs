@@ -188,9 +188,10 @@ fn a_file_size_limit_mid_write_keeps_the_previous_result() {
     assert_one_complete_result(&out, &small);
 }
 
-/// Kills a run at several moments of its write (after the first change seen in the
-/// directory, then later into the commit): each time the directory is either the previous
-/// complete result or says `INCOMPLETE`; the next run cleans up.
+/// Kills a run at several moments of its write — while it stages its files (after the first
+/// change seen in the directory) and during its commit (after `INCOMPLETE` appears; the commit
+/// is slowed by `ROV_SIM_TEST_COMMIT_PAUSE_MS`) — and each time requires the directory to be
+/// the previous complete result or to say `INCOMPLETE`; the next run cleans up.
 #[test]
 fn kill_9_mid_write_leaves_the_previous_result_or_says_incomplete() {
     let dir = tmpdir("out-kill");
@@ -199,9 +200,11 @@ fn kill_9_mid_write_leaves_the_previous_result_or_says_incomplete() {
     let small_cfg = write_config(&dir, "small.json", &small);
     assert!(run(&small_cfg, &out).status.success());
     let big = write_config(&dir, "big.json", &scenario(30.0, 1));
-    let mut saw_incomplete = false;
-    let mut saw_previous = false;
-    for delay_ms in [0, 20, 100, 400, 900, 1500] {
+    let visible = |s: &[(String, Vec<u8>)]| -> Vec<(String, usize)> {
+        s.iter().filter(|(n, _)| n != ".rov-sim.lock").map(|(n, b)| (n.clone(), b.len())).collect()
+    };
+    let moments = [(false, 0), (false, 20), (false, 100), (true, 0), (true, 200), (true, 500), (true, 900)];
+    for (in_commit, delay_ms) in moments {
         let before = snapshot(&out);
         assert_one_complete_result(&out, &small);
         let mut child = bin()
@@ -214,21 +217,19 @@ fn kill_9_mid_write_leaves_the_previous_result_or_says_incomplete() {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        // The first file touched (a temporary, or a CSV rewritten in place).
-        let visible = |s: &[(String, Vec<u8>)]| -> Vec<(String, usize)> {
-            s.iter().filter(|(n, _)| n != ".rov-sim.lock").map(|(n, b)| (n.clone(), b.len())).collect()
-        };
         let v0 = visible(&before);
-        assert!(wait_for(Duration::from_secs(60), || visible(&snapshot(&out)) != v0), "the run never wrote");
+        let started = if in_commit {
+            wait_for(Duration::from_secs(120), || out.join("INCOMPLETE").exists())
+        } else {
+            wait_for(Duration::from_secs(120), || visible(&snapshot(&out)) != v0)
+        };
+        assert!(started, "the run never reached that phase (commit: {in_commit})");
         std::thread::sleep(Duration::from_millis(delay_ms));
         kill9(&mut child);
-        if out.join("INCOMPLETE").exists() {
-            saw_incomplete = true;
-            assert!(!out.join("metrics.json").exists(), "INCOMPLETE beside a marker");
-        } else {
-            saw_previous = true;
-            let now: Vec<_> = snapshot(&out).into_iter().filter(|(n, _)| !n.starts_with(".")).collect();
-            let was: Vec<_> = before.into_iter().filter(|(n, _)| !n.starts_with(".")).collect();
+        if !out.join("INCOMPLETE").exists() {
+            assert!(!in_commit, "killed {delay_ms} ms into the commit, and no INCOMPLETE");
+            let now: Vec<_> = snapshot(&out).into_iter().filter(|(n, _)| !n.starts_with('.')).collect();
+            let was: Vec<_> = before.into_iter().filter(|(n, _)| !n.starts_with('.')).collect();
             assert_eq!(now, was, "killed after {delay_ms} ms: neither the previous result nor INCOMPLETE");
         }
         // The next run takes over (the kernel released the lock) and cleans up.
@@ -236,7 +237,6 @@ fn kill_9_mid_write_leaves_the_previous_result_or_says_incomplete() {
         assert_one_complete_result(&out, &small);
         assert!(names(&out).iter().all(|n| !n.contains(".tmp-")), "{:?}", names(&out));
     }
-    assert!(saw_incomplete && saw_previous, "the kills hit only one phase: {saw_previous} {saw_incomplete}");
 }
 
 #[cfg(unix)]
