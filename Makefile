@@ -6,7 +6,7 @@ PORT ?= 8080
 CARGO ?= cargo
 NPM_CI = npm ci --no-audit --no-fund --prefix www
 
-.PHONY: play site wasm-web wasm-node test test-native test-node test-browser bench bench-wasm bench-map repro-wasm compare clean
+.PHONY: play site wasm-web wasm-node test test-native test-node test-browser fuzz bench bench-wasm bench-map repro-wasm compare clean
 
 play: site
 	node www/serve.mjs www/dist $(PORT)
@@ -38,6 +38,13 @@ test-node: wasm-node
 test-browser: site
 	$(CARGO) build --release
 	node --test tests/browser/
+
+# The property/fuzz suites at 10⁶ cases each (`make test` runs them at 10⁴).
+FUZZ_CASES ?= 1000000
+# A fresh seed each time (printed with the counts); FUZZ_SEED=N reproduces a run.
+FUZZ_SEED ?= $(shell od -An -N6 -tu8 /dev/urandom | tr -d ' ')
+fuzz:
+	FUZZ_SEED=$(FUZZ_SEED) PROPTEST_CASES=$(FUZZ_CASES) $(CARGO) test --release --test fuzz_config --test fuzz_sweep --test fuzz_shards -- --nocapture
 
 # ns per RK4 step of the C reference (benches/c), native and wasm in Node, against issue 10's
 # goals, the module sizes, and the C/Rust cross-check (scripts/bench.py).

@@ -172,7 +172,11 @@ impl fmt::Display for ConfigWarning {
 }
 
 /// Parses a scenario from JSON text; errors name the field path (and the line and column).
+/// A leading byte-order mark is accepted; the text's nesting and list lengths are checked
+/// before it is converted ([`crate::input::check_shape`]).
 pub fn from_json(text: &str) -> Result<Scenario, ConfigError> {
+    let text = crate::input::strip_bom(text);
+    crate::input::check_shape(text, crate::input::Doc::Scenario)?;
     let de = &mut serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
@@ -217,8 +221,10 @@ pub(crate) fn refine(root: &serde_json::Value, path: &str) -> Option<ConfigError
     }
     let mut node = root;
     for seg in path.split('.').filter(|s| !s.is_empty()) {
-        let (name, idx) = match seg.find('[') {
-            Some(i) => (&seg[..i], seg[i + 1..seg.len() - 1].parse::<usize>().ok()),
+        // `name[i]`; a map key may itself hold `[` (an unknown field's name), so anything else is
+        // a plain name.
+        let (name, idx) = match seg.strip_suffix(']').and_then(|s| s.split_once('[')) {
+            Some((name, i)) => (name, i.parse::<usize>().ok()),
             None => (seg, None),
         };
         node = node.get(name)?;

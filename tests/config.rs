@@ -266,3 +266,21 @@ fn sampled_controller_holds_its_output() {
         assert!(tau.windows(2).filter(|w| w[0] != w[1]).count() > 150, "{}", l.id());
     }
 }
+
+#[test]
+fn a_field_name_with_brackets_is_named_not_a_panic() {
+    // Error paths are split at `.` and `name[i]` to find the tagged enum an error sits in; a
+    // key may hold `[` itself (found by the fuzz suite: slicing the segment "x[" panicked).
+    let base = Scenario::paper_case(1).to_json();
+    for key in ["x[", "[", "a[b", "a[1", "é["] {
+        for text in [
+            base.replacen("\"plant\": {", &format!("\"plant\": {{\"{key}\": 1, "), 1),
+            base.replacen("\"plant\": {", &format!("\"{key}\": {{\"a\": [1, "), 1),
+            format!("{{\"{key}\": [1,"),
+            format!("{{\"loops\": [{{\"{key}\": "),
+        ] {
+            let e = config::from_json(&text).unwrap_err();
+            assert!(!e.message.is_empty(), "{key:?}");
+        }
+    }
+}

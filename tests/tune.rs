@@ -216,7 +216,7 @@ fn an_infeasible_budget_is_reported_not_hidden() {
         .arg(dir.join("t"))
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(4), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(5), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stderr).contains("budget infeasible"));
     assert!(dir.join("t/tune.json").exists() && dir.join("t/tuned.json").exists());
 }
