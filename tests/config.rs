@@ -213,7 +213,8 @@ fn non_finite_numbers_from_code_are_refused() {
 
 #[test]
 fn large_step_warns_then_diverges_cleanly() {
-    // HGDO yaw rate 1/(K·m33) = 1148 1/s: RK4 is stable below 2.785/1148 = 2.43 ms.
+    // HGDO yaw rate in closed loop 1/(K·m33·(1 + μ)) = 1044 1/s: RK4 is stable below
+    // 2.785/1044 = 2.67 ms.
     let mut s = Scenario::paper_case(1);
     s.loops = vec![s.loops[1].clone()];
     s.integrator.dt = 0.005;
@@ -221,7 +222,7 @@ fn large_step_warns_then_diverges_cleanly() {
     let report = validate(&s);
     assert!(report.errors.is_empty());
     let w: Vec<String> = report.warnings.iter().map(|w| w.to_string()).collect();
-    assert!(w.iter().any(|w| w.contains("HGDO yaw channel") && w.contains("2.426e-3 s")), "{w:?}");
+    assert!(w.iter().any(|w| w.contains("HGDO yaw channel") && w.contains("2.669e-3 s")), "{w:?}");
     let mut sim = Simulation::new(s).unwrap();
     sim.run();
     let Status::Diverged { t, cause } = sim.status() else { panic!("expected divergence, got {:?}", sim.status()) };
@@ -236,14 +237,45 @@ fn large_step_warns_then_diverges_cleanly() {
     assert!(matches!(m[0].status, Status::Diverged { .. }));
     assert!(m[0].max_abs_error_ss.is_none(), "the steady-state window was never reached");
 
-    // At 2.5 ms (just above the estimate: μ = 0.1 keeps the real rate a little lower) and
-    // 2 ms the same loop runs; well above, it must not.
+    // At 2 ms the same loop runs; well above, it must not.
     for (dt, ok) in [(0.002, true), (0.01, false)] {
         let mut s = Scenario::paper_case(1);
         s.loops = vec![s.loops[1].clone()];
         s.integrator.dt = dt;
         let mut sim = Simulation::new(s).unwrap();
         assert_eq!(sim.run() == Status::Finished, ok, "dt = {dt}");
+    }
+}
+
+/// RK4's step limit on `x' = −x` (the real-axis root of |R(z)| = 1).
+const RK4_REAL_LIMIT: f64 = 2.785293563;
+
+#[test]
+fn hgdo_step_limit_counts_the_model_error() {
+    // In closed loop the HGDO's yaw error decays at 1/(K·m33·(1 + μ)) (observer::hgdo), so
+    // RK4's limit is 2.785·K·m33·(1 + μ): 2.669 ms in case 1, 3.397 ms in case 2. Just below
+    // it (and at the 2.5 ms and 3 ms that used to warn) no warning and the run finishes; 2 %
+    // above it, where |R(h·λ)| = 1.09 per step, it warns and the yaw mode blows up.
+    let warned = |s: &Scenario| {
+        let r = validate(s);
+        assert!(r.errors.is_empty(), "{:?}", r.errors);
+        r.warnings.iter().any(|w| w.message.contains("HGDO yaw channel"))
+    };
+    for (case, mu) in [(1u8, 0.1), (2, 0.4)] {
+        let limit = RK4_REAL_LIMIT * 0.001 * 0.871 * (1.0 + mu);
+        let old = if case == 1 { 0.0025 } else { 0.003 };
+        for (dt, above) in [(old, false), (0.99 * limit, false), (1.02 * limit, true)] {
+            let mut s = Scenario::paper_case(case);
+            s.loops = vec![s.loops[1].clone()];
+            s.integrator.dt = dt;
+            assert_eq!(warned(&s), above, "case {case}, dt = {dt}");
+            let status = Simulation::new(s).unwrap().run();
+            if above {
+                assert!(matches!(status, Status::Diverged { .. }), "case {case}, dt = {dt}: {status:?}");
+            } else {
+                assert_eq!(status, Status::Finished, "case {case}, dt = {dt}");
+            }
+        }
     }
 }
 

@@ -108,6 +108,10 @@ impl Controller for Bsmc {
         &[["s1_x", "s1_y", "s1_psi"], ["s3_u", "s3_v", "s3_r"]]
     }
 
+    fn subtracts_estimate(&self) -> bool {
+        self.subtract_estimate
+    }
+
     fn rates(&self) -> Vec<BlockRate> {
         let mut v = Vec::new();
         for i in 0..3 {

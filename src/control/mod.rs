@@ -53,6 +53,11 @@ pub trait Controller {
     fn signal_names(&self) -> &'static [[&'static str; 3]];
     /// Fastest linear rates, for the step-size warning.
     fn rates(&self) -> Vec<BlockRate>;
+    /// Whether `τ` contains `−τ̂_d` (the observer's estimate is fed back), which changes the
+    /// observer's closed-loop rate (see [`crate::observer::Observer::rates`]).
+    fn subtracts_estimate(&self) -> bool {
+        true
+    }
     /// Eq 26's sufficient stability conditions, where the controller has them.
     fn stability(&self) -> Option<StabilityConditions> {
         None

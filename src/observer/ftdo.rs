@@ -99,17 +99,19 @@ impl Observer for Ftdo {
         ["sigma1_hat", "sigma2_hat"]
     }
 
-    fn rates(&self) -> Vec<BlockRate> {
+    fn rates(&self, mu: f64) -> Vec<BlockRate> {
         // Non-Lipschitz at σ̃1 = 0, so no step is small enough to avoid chattering there; the
-        // estimate that matters for stability is the error dynamics linearised at |σ̃1| = 1,
-        // x'' + k1 φ1'(1) x' + k2 φ2'(1) x = 0 with φ1'(1) = β1 + β2 and
+        // estimate that matters for stability is the error dynamics linearised at |σ̃1| = 1.
+        // With the estimate fed back (τ = w − σ̂2) the true plant gives
+        // σ̃1' = τ_d − σ̂2 − K1 φ1 = (τ_do − μw)/(1 + μ) − σ̂2/(1 + μ) − K1 φ1 (eq 4), so
+        // x'' + k1 φ1'(1) x' + k2 φ2'(1)/(1 + μ) x = 0 with φ1'(1) = β1 + β2 and
         // φ2'(1) = φ1'(1)² + φ1(1) φ1''(1) = (β1+β2)² + 2(β1(β1−1) + β2(β2−1)).
         let (b1, b2) = (self.beta1, self.beta2);
         let d1 = b1 + b2;
         let d2 = d1 * d1 + 2.0 * (b1 * (b1 - 1.0) + b2 * (b2 - 1.0));
         (0..3)
             .map(|i| {
-                let (p, q) = (self.k1[i] * d1, self.k2[i] * d2);
+                let (p, q) = (self.k1[i] * d1, self.k2[i] * d2 / (1.0 + mu));
                 BlockRate::from_quadratic(format!("FTDO {} channel (linearised at |σ̃1| = 1)", crate::DOF[i]), p, q)
             })
             .collect()

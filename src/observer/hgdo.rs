@@ -6,8 +6,11 @@
 //! trajectory, `τ̂_d = ξ + K⁻¹ υ`, `ξ' = K⁻¹ M̂⁻¹ (Ĉυ + D̂υ − τ − τ̂_d)` (valid because `M̂`
 //! and `K` are diagonal). The estimate starts at 0, as the FTDO's does: `ξ(0) = −K⁻¹ υ(0)`.
 //!
-//! The yaw channel's rate `1/(K·m33) ≈ 1148 1/s` at the paper's `K = 0.001` bounds the RK4
-//! step at about 2.4 ms.
+//! In closed loop the controller subtracts `τ̂_d` from `τ`, and the true plant answers
+//! `1/(1 + μ)` of it (eq 4: `τ_d = (τ_do − μτ)/(1 + μ)` moves with `τ̂_d`), so the estimation
+//! error `τ_d − τ̂_d` decays at `1/(K_i m_i (1 + μ))`: 1044 1/s in yaw in case 1 (μ = 0.1) and
+//! 820 1/s in case 2 (μ = 0.4) at the paper's `K = 0.001`, which bound the RK4 step at
+//! 2.785/rate = 2.67 ms and 3.40 ms.
 
 use super::{ObsState, Observer};
 use crate::model::{Nominal, V3};
@@ -64,12 +67,13 @@ impl Observer for Hgdo {
         ["xi", "unused"]
     }
 
-    fn rates(&self) -> Vec<BlockRate> {
+    fn rates(&self, mu: f64) -> Vec<BlockRate> {
         (0..3)
             .map(|i| {
+                let rate = self.rate[i] / (1.0 + mu);
                 BlockRate::real(
-                    format!("HGDO {} channel (rate 1/(K·m) = {:.4} 1/s)", crate::DOF[i], self.rate[i]),
-                    -self.rate[i],
+                    format!("HGDO {} channel (rate 1/(K·m·(1 + μ)) = {:.4} 1/s)", crate::DOF[i], rate),
+                    -rate,
                 )
             })
             .collect()
@@ -112,6 +116,48 @@ mod tests {
         for i in 0..3 {
             let rate = 1.0 / (0.001 * n.m[i]);
             let expect = tau_d[i] * libm::exp(-rate * t);
+            assert!(((err[i] - expect) / expect).abs() < 1e-6, "DOF {i}: {} vs {expect}", err[i]);
+        }
+    }
+
+    #[test]
+    fn fed_back_error_decays_at_rate_over_one_plus_mu() {
+        // The estimate subtracted from τ (τ = w − τ̂_d, w and τ_do constant) on the true plant
+        // (1 + μ)(M̂υ̇ + Ĉυ + D̂υ) = τ + τ_do: with τ_d = (τ_do − μτ)/(1 + μ) (eq 4),
+        // τ̂_d' = K⁻¹M̂⁻¹(τ_d − τ̂_d) and τ_d' = μ/(1 + μ)·τ̂_d', so the error E = τ_d − τ̂_d obeys
+        // E' = −E/(K m (1 + μ)) exactly: what `rates(μ)` reports. RK4 at h = 1e-5 reproduces the
+        // exponential to ~(h·rate)⁴/120 per step, far below the 1e-6 asserted.
+        let n = Nominal::new(&VehicleParams::default());
+        let obs = Hgdo::new(&HgdoGains::default(), &n);
+        let mu = 0.4;
+        let (w, tau_do) = (V3::new(0.5, -0.3, 0.2), V3::new(1.5, -0.8, 0.3));
+        let tau_of = |x: &ObsState, nu: &V3| w - obs.estimate(x, nu);
+        let tau_d_of = |tau: &V3| (tau_do - tau * mu) / (1.0 + mu);
+        let f = |nu: &V3, x: &ObsState| {
+            let cd = n.coriolis(nu) + n.damping(nu);
+            let tau = tau_of(x, nu);
+            ((((tau + tau_do) / (1.0 + mu)) - cd).component_mul(&n.m_inv), obs.derivative(x, nu, &cd, &tau))
+        };
+        let mut nu = V3::new(0.3, -0.1, 0.2);
+        let mut x = obs.initial_state(&nu);
+        let e0 = tau_d_of(&tau_of(&x, &nu)) - obs.estimate(&x, &nu);
+        let h = 1e-5;
+        let steps = 500;
+        for _ in 0..steps {
+            let (a1, b1) = f(&nu, &x);
+            let (a2, b2) = f(&(nu + a1 * (h / 2.0)), &[x[0] + b1[0] * (h / 2.0), x[1]]);
+            let (a3, b3) = f(&(nu + a2 * (h / 2.0)), &[x[0] + b2[0] * (h / 2.0), x[1]]);
+            let (a4, b4) = f(&(nu + a3 * h), &[x[0] + b3[0] * h, x[1]]);
+            nu += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
+            x[0] += (b1[0] + b2[0] * 2.0 + b3[0] * 2.0 + b4[0]) * (h / 6.0);
+        }
+        let t = h * steps as f64;
+        let err = tau_d_of(&tau_of(&x, &nu)) - obs.estimate(&x, &nu);
+        let rates = obs.rates(mu);
+        for i in 0..3 {
+            let rate = 1.0 / (0.001 * n.m[i] * (1.0 + mu));
+            assert!((rates[i].re + rate).abs() <= 1e-12 * rate, "DOF {i}: {} vs {rate}", rates[i].re);
+            let expect = e0[i] * libm::exp(-rate * t);
             assert!(((err[i] - expect) / expect).abs() < 1e-6, "DOF {i}: {} vs {expect}", err[i]);
         }
     }

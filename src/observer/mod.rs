@@ -32,8 +32,12 @@ pub trait Observer {
     fn has_estimate(&self) -> bool {
         true
     }
-    /// Fastest linear rates of this block, for the step-size warning.
-    fn rates(&self) -> Vec<BlockRate>;
+    /// Fastest linear rates of this block's error dynamics in closed loop, for the step-size
+    /// warning. `mu` is the plant's model error μ when the controller subtracts `τ̂_d` from `τ`,
+    /// 0 when it does not: fed back, the estimate reaches a plant that responds `1/(1 + μ)` as
+    /// strongly as the nominal model (eq 4, `τ_d = (τ_do − μτ)/(1 + μ)`), which slows the
+    /// estimation error by that factor.
+    fn rates(&self, mu: f64) -> Vec<BlockRate>;
 }
 
 /// Which observer a loop uses, with its gains. `"type"` selects it.
@@ -82,7 +86,7 @@ impl Observer for NoObserver {
     fn has_estimate(&self) -> bool {
         false
     }
-    fn rates(&self) -> Vec<BlockRate> {
+    fn rates(&self, _mu: f64) -> Vec<BlockRate> {
         vec![]
     }
 }

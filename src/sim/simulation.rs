@@ -280,7 +280,8 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> LoopRun for Run<O
     }
 
     fn rates(&self) -> Vec<BlockRate> {
-        let mut r = self.sys.observer.rates();
+        let mu = if self.sys.controller.subtracts_estimate() { self.sys.plant.mu } else { 0.0 };
+        let mut r = self.sys.observer.rates(mu);
         r.extend(self.sys.controller.rates());
         r
     }
