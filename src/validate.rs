@@ -23,8 +23,36 @@ struct Check<'a> {
     errors: &'a mut Vec<ConfigError>,
 }
 
-fn fmt_num(x: f64) -> String {
-    format!("{x}")
+/// A number as a message shows it: Rust's shortest round-trip digits, in scientific notation
+/// where a plain decimal would be long (|x| ≥ 1e21 or < 1e-6, where JavaScript switches too),
+/// so that `1e308` reads `1e308`, not 309 digits.
+pub fn fmt_num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && (x.abs() >= 1e21 || x.abs() < 1e-6) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A string as a message quotes it: at most 64 characters, then `…` and the length.
+fn quoted_prefix(s: &str) -> String {
+    let n = s.chars().count();
+    if n <= 64 {
+        format!("{s:?}")
+    } else {
+        format!("{:?}… ({n} characters)", s.chars().take(64).collect::<String>())
+    }
+}
+
+/// A step count: whole below 10¹², else three significant digits; `t_end / dt` can overflow.
+fn fmt_steps(n: f64) -> String {
+    if !n.is_finite() {
+        "more than 1.8e308".into()
+    } else if n < 1e12 {
+        format!("{n:.0}")
+    } else {
+        format!("{n:.3e}")
+    }
 }
 
 impl Check<'_> {
@@ -141,22 +169,27 @@ pub fn validate(s: &Scenario) -> Report {
             c.fail(
                 "integrator.dt",
                 format!(
-                    "t_end / dt = {n:.0} steps; at most {MAX_STEPS} are allowed (use dt ≥ {} s)",
-                    ig.t_end / MAX_STEPS as f64
+                    "t_end / dt = {} steps; at most {MAX_STEPS} are allowed (use dt ≥ {} s or a shorter t_end)",
+                    fmt_steps(n),
+                    fmt_num(ig.t_end / MAX_STEPS as f64)
                 ),
             );
         } else {
             steps = Some(n as u64);
         }
         if let Some(p) = ig.control_period {
-            if c.num("integrator.control_period", p, &format!("in [dt, t_end] = [{}, {}] s", ig.dt, ig.t_end), |x| {
-                x >= ig.dt * (1.0 - 1e-9) && x <= ig.t_end
-            }) {
+            let range = format!("in [dt, t_end] = [{}, {}] s", fmt_num(ig.dt), fmt_num(ig.t_end));
+            if c.num("integrator.control_period", p, &range, |x| x >= ig.dt * (1.0 - 1e-9) && x <= ig.t_end) {
                 let r = p / ig.dt;
                 if (r - r.round()).abs() > 1e-9 * r {
                     c.fail(
                         "integrator.control_period",
-                        format!("must be a whole multiple of dt = {} s, got {p} s ({r} steps)", ig.dt),
+                        format!(
+                            "must be a whole multiple of dt = {} s, got {} s ({} steps)",
+                            fmt_num(ig.dt),
+                            fmt_num(p),
+                            fmt_num(r)
+                        ),
                     );
                 }
             }
@@ -180,7 +213,10 @@ pub fn validate(s: &Scenario) -> Report {
             && l.id.len() <= 64
             && l.id.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-');
         if !id_ok {
-            c.fail(&format!("{p}.id"), format!("must be 1–64 characters from A–Z a–z 0–9 _ -, got {:?}", l.id));
+            c.fail(
+                &format!("{p}.id"),
+                format!("must be 1–64 characters from A–Z a–z 0–9 _ -, got {}", quoted_prefix(&l.id)),
+            );
         } else if s.loops[..i].iter().any(|o| o.id == l.id) {
             c.fail(&format!("{p}.id"), format!("must be unique, {:?} is used twice", l.id));
         }
@@ -232,7 +268,7 @@ pub fn validate(s: &Scenario) -> Report {
                         path: "integrator.dt".into(),
                         message: format!(
                             "dt = {} s exceeds the {} stability estimate {:.3e} s of loop {}'s {}; the run may diverge",
-                            s.integrator.dt,
+                            fmt_num(s.integrator.dt),
                             s.integrator.method.label(),
                             limit,
                             l.id,

@@ -88,7 +88,7 @@ fn each_invalid_field_gives_its_message() {
         (Box::new(|v| v["integrator"]["t_end"] = json!(-5.0)), "integrator.t_end: must be > 0 (s), got -5"),
         (
             Box::new(|v| v["integrator"]["dt"] = json!(1e-6)),
-            "integrator.dt: t_end / dt = 100000000 steps; at most 10000000 are allowed (use dt ≥ 0.00001 s)",
+            "integrator.dt: t_end / dt = 100000000 steps; at most 10000000 are allowed (use dt ≥ 0.00001 s or a shorter t_end)",
         ),
         (
             Box::new(|v| v["integrator"]["control_period"] = json!(0.0015)),
@@ -189,6 +189,43 @@ fn unknown_fields_are_rejected() {
         });
         assert_eq!(errs.len(), 1);
         assert!(errs[0].starts_with(expected), "{} vs {expected}", errs[0]);
+    }
+}
+
+#[test]
+fn huge_and_tiny_numbers_read_in_scientific_notation() {
+    // Rust prints 1e308 as 309 digits and 1e-300 as 301; a message must stay readable, and
+    // t_end / dt overflowing to infinity must not read "inf steps".
+    let e = errors_after(|v| {
+        v["plant"]["model_error"] = json!(-1e308);
+        v["integrator"]["t_end"] = json!(1e308);
+        v["integrator"]["dt"] = json!(1e-300);
+        v["metrics"]["band"] = json!(-1e-300);
+    });
+    assert_eq!(
+        e,
+        [
+            "plant.model_error: must be > −1, got -1e308",
+            "integrator.dt: t_end / dt = more than 1.8e308 steps; at most 10000000 are allowed (use dt ≥ 1e301 s or a shorter t_end)",
+            "metrics.band: must be > 0, got -1e-300",
+        ]
+    );
+    let e = errors_after(|v| {
+        v["integrator"]["t_end"] = json!(1e20);
+        v["integrator"]["dt"] = json!(0.5);
+    });
+    assert_eq!(
+        e,
+        ["integrator.dt: t_end / dt = 2.000e20 steps; at most 10000000 are allowed (use dt ≥ 10000000000000 s or a shorter t_end)"]
+    );
+    let e = errors_after(|v| v["loops"][0]["id"] = json!("é".repeat(100_000)));
+    assert!(
+        e[0].starts_with("loops[0].id: must be 1–64 characters") && e[0].ends_with("… (100000 characters)"),
+        "{e:?}"
+    );
+    assert!(e[0].len() < 300, "{} bytes", e[0].len());
+    for m in e {
+        assert!(!m.contains("inf"), "{m}");
     }
 }
 
