@@ -6,7 +6,7 @@
 //!
 //! * "about x": within a factor [`ABOUT`] of x;
 //! * "far larger / far below": at least [`FAR`] times;
-//! * "close": within a factor [`FAR`];
+//! * "close": within a factor [`FAR`] either way;
 //! * "quickly": the estimation error enters and stays in its band within [`QUICK`] s;
 //! * "accurately": the steady-state estimation error stays within the estimation band;
 //! * "similar" controls: RMS of their difference at most [`SIMILAR`] of the RMS control;
@@ -66,8 +66,12 @@ pub struct Check {
     pub description: String,
     pub criterion: String,
     pub figures: Vec<Figure>,
-    /// Null when the check does not apply to this case.
+    /// Null when the check does not apply to this case, or is informational.
     pub pass: Option<bool>,
+    /// Figures reported beside the claim's verdict without judging them (`pass` is null);
+    /// they do not count towards the verdict.
+    #[serde(default)]
+    pub informational: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -177,7 +181,10 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
     let hgdo = get(m, HGDO_LOOP);
     let trad = get(m, TRADITIONAL_LOOP);
     let mut claims = Vec::new();
+    // Claims 1–4 are read on `case`; their headings and checks say so (the paper states
+    // claims 1 and 2 for its case 1, and we check them on case 2 too).
     let on = format!("case {case}");
+    let heading = format!("Case {case}");
 
     // Claim 1
     let mut c1 = Vec::new();
@@ -199,6 +206,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: "proposed + FTDO settles earlier than traditional BSMC in every DOF".into(),
             figures,
             pass: Some(pass),
+            informational: false,
         });
         let mut figures = Vec::new();
         let mut pass = true;
@@ -220,12 +228,14 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: "proposed + FTDO smaller in every DOF".into(),
             figures,
             pass: Some(pass),
+            informational: false,
         });
     }
     claims.push(Claim {
         number: 1,
-        statement: "Case 1: the proposed controller reaches the reference trajectory faster than the comparison."
-            .into(),
+        statement: format!(
+            "{heading}: the proposed controller reaches the reference trajectory faster than the comparison."
+        ),
         pass: all_pass(&c1),
         checks: c1,
     });
@@ -257,6 +267,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             ),
             figures,
             pass: if case == 1 { Some(pass) } else { None },
+            informational: false,
         });
         let mut figures = Vec::new();
         let mut pass = te.is_some() && pe.is_some();
@@ -272,11 +283,12 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: format!("traditional at least ×{FAR} larger in every DOF"),
             figures,
             pass: Some(pass),
+            informational: false,
         });
     }
     claims.push(Claim {
         number: 2,
-        statement: "Case 1: the comparison controller's largest steady-state tracking errors are about 3e-3 m (x), 3e-3 m (y) and 2e-2 rad (ψ), far larger than the proposed controller's.".into(),
+        statement: format!("{heading}: the comparison controller's largest steady-state tracking errors are about 3e-3 m (x), 3e-3 m (y) and 2e-2 rad (ψ) (the paper's figures for case 1), far larger than the proposed controller's."),
         pass: all_pass(&c2),
         checks: c2,
     });
@@ -300,6 +312,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: format!("both within {QUICK} s in every DOF"),
             figures,
             pass: Some(pass),
+            informational: false,
         });
         let mut figures = Vec::new();
         let mut pass = true;
@@ -314,6 +327,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: format!("both within the estimation band {band} in every DOF"),
             figures: figures.clone(),
             pass: Some(pass),
+            informational: false,
         });
         let mut pass = true;
         let mut sfig = Vec::new();
@@ -331,6 +345,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: "HGDO settles later than the FTDO in every DOF".into(),
             figures: sfig,
             pass: Some(pass),
+            informational: false,
         });
         let mut pass = true;
         for i in 0..3 {
@@ -341,6 +356,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: "HGDO > FTDO in every DOF".into(),
             figures,
             pass: Some(pass),
+            informational: false,
         });
         let mut figures = Vec::new();
         let mut pass = fe.max_ss.is_some();
@@ -355,26 +371,31 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: format!("largest steady-state |τ_d − τ̂_d| within ×{ABOUT} of 4e-5 in every DOF"),
             figures,
             pass: Some(pass),
+            informational: false,
         });
         let mut figures = Vec::new();
         let mut pass = true;
         for i in 0..3 {
             let ratio = fe.max_ss.zip(he.max_ss).map(|(f, h)| h[i] / f[i]);
             figures.push(fig(format!("HGDO/FTDO {}", DOF[i]), ratio, "×"));
-            pass &= ratio.is_some_and(|r| if i < 2 { r >= FAR } else { r < FAR });
+            pass &= ratio.is_some_and(|r| if i < 2 { r >= FAR } else { (1.0 / FAR..=FAR).contains(&r) });
         }
         c3.push(Check {
             description: format!(
                 "the FTDO's error is far below the HGDO's except in yaw, where the two are close, {on}"
             ),
-            criterion: format!("HGDO/FTDO ≥ {FAR} in surge and sway, < {FAR} in yaw"),
+            criterion: format!(
+                "HGDO/FTDO ≥ {FAR} in surge and sway; in yaw within ×{FAR} either way ({} to {FAR})",
+                1.0 / FAR
+            ),
             figures,
             pass: Some(pass),
+            informational: false,
         });
     }
     claims.push(Claim {
         number: 3,
-        statement: "Both observers estimate the total disturbance quickly and accurately; the HGDO converges more slowly and has a larger largest steady-state estimation error. The FTDO chatters at times, but its error then stays about ±4e-5, far below the HGDO's except in yaw, where the two are close.".into(),
+        statement: format!("{heading}: both observers estimate the total disturbance quickly and accurately; the HGDO converges more slowly and has a larger largest steady-state estimation error. The FTDO chatters at times, but its error then stays about ±4e-5, far below the HGDO's except in yaw, where the two are close."),
         pass: all_pass(&c3),
         checks: c3,
     });
@@ -391,6 +412,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: format!("relative RMS difference ≤ {SIMILAR} in every DOF"),
             pass: Some(diff.iter().all(|d| d.is_some_and(|d| d <= SIMILAR))),
             figures,
+            informational: false,
         });
         let s = sim.scenario();
         let omega = s.reference.max_frequency().max(DisturbanceSignal::new(&s.disturbance).max_frequency());
@@ -405,11 +427,32 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
             criterion: format!("chattering index ≤ {SMOOTH} for both in every DOF"),
             pass: Some(ip.iter().chain(it.iter()).all(|x| x.is_some_and(|x| x <= SMOOTH))),
             figures,
+            informational: false,
+        });
+    }
+    {
+        // Not judged: the claim's "similar" is read on the steady-state window, but the start
+        // of the run is where the two controllers differ most, so its peaks stand beside the
+        // verdict.
+        let mut figures = Vec::new();
+        for i in 0..3 {
+            let unit = EST_UNIT[i];
+            let (p, t) = (ftdo.tau_peak[i], trad.tau_peak[i]);
+            figures.push(fig(format!("proposed+FTDO peak |τ_{}|", ["u", "v", "r"][i]), Some(p), unit));
+            figures.push(fig(format!("traditional peak |τ_{}|", ["u", "v", "r"][i]), Some(t), unit));
+        }
+        c4.push(Check {
+            description: format!("transient peaks of the control inputs, largest |τ| over the whole run, {on}"),
+            criterion: "reported beside the verdict, not judged (the claim is checked on the steady-state window)"
+                .into(),
+            figures,
+            pass: None,
+            informational: true,
         });
     }
     claims.push(Claim {
         number: 4,
-        statement: "The control inputs of the two controllers are similar and vary smoothly.".into(),
+        statement: format!("{heading}: the control inputs of the two controllers are similar and vary smoothly."),
         pass: all_pass(&c4),
         checks: c4,
     });
@@ -439,6 +482,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
                 },
                 figures,
                 pass: Some(pass),
+                informational: false,
             });
         };
         push("proposed + FTDO: largest steady-state tracking error", track(FTDO_LOOP), false);
@@ -448,7 +492,7 @@ pub fn evaluate(case: u8, compensation: Compensation, case1: &Simulation, case2:
     }
     claims.push(Claim {
         number: 5,
-        statement: "Case 2 (same gains): the proposed method's tracking and estimation errors barely change, while the comparators' errors grow.".into(),
+        statement: "Case 2 against case 1 (same gains): the proposed method's tracking and estimation errors barely change, while the comparators' errors grow.".into(),
         pass: all_pass(&c5),
         checks: c5,
     });

@@ -83,6 +83,9 @@ pub struct LoopMetrics {
     pub tau_rms_ss: Option<[f64; 3]>,
     /// `max τ − min τ` in the window (N, N, N·m).
     pub tau_range_ss: Option<[f64; 3]>,
+    /// Max `|τ|` over the whole run, per DOF (N, N, N·m): the transient peak, which the
+    /// steady-state figures above do not see.
+    pub tau_peak: [f64; 3],
     /// Eq 26's conditions for the chosen gains (proposed controller only).
     pub stability: Option<StabilityConditions>,
 }
@@ -139,6 +142,7 @@ pub struct MetricsAccumulator {
     tau_tv: V3,
     tau_min: V3,
     tau_max: V3,
+    tau_peak: V3,
     steps: u64,
     t_last: f64,
 }
@@ -167,6 +171,7 @@ impl MetricsAccumulator {
             tau_tv: V3::zeros(),
             tau_min: inf,
             tau_max: -inf,
+            tau_peak: V3::zeros(),
             steps: 0,
             t_last: 0.0,
         }
@@ -189,6 +194,7 @@ impl MetricsAccumulator {
             }
         }
         self.prev = Some(cur);
+        self.tau_peak = self.tau_peak.sup(&tau.abs());
         self.settle.push(t, eta_e, self.cfg.band);
         if self.has_estimate {
             self.est_settle.push(t, est_err, self.cfg.estimation_band);
@@ -236,6 +242,7 @@ impl MetricsAccumulator {
             tau_total_variation_ss: ss(self.tau_tv),
             tau_rms_ss: ss(rms(self.tau_sq)),
             tau_range_ss: ss(self.tau_max - self.tau_min),
+            tau_peak: arr(self.tau_peak),
             stability: head.stability,
         }
     }
@@ -295,6 +302,9 @@ mod tests {
         assert!((m.tau_total_variation_ss.unwrap()[2] - tv_exact).abs() < 1e-5);
         assert_eq!(m.tau_total_variation_ss.unwrap()[0], 0.0);
         assert!((m.control_energy - (2.0 + (1.0 - (12.0f64).sin() / 12.0))).abs() < 1e-6);
+        // |sin 3t| on the grid peaks within h of t = π/6, where cos(3·h) ≥ 1 − 4.5e-6.
+        assert_eq!(m.tau_peak[0], 1.0);
+        assert!(m.tau_peak[2] <= 1.0 && m.tau_peak[2] > 1.0 - 5e-6, "{}", m.tau_peak[2]);
     }
 
     #[test]

@@ -73,6 +73,9 @@ pub fn metrics_table(loops: &[LoopMetrics]) -> String {
             num(m.tau_total_variation_ss.map(|e| e[i]))
         });
     }
+    for i in 0..3 {
+        row(format!("peak |τ_{}|, whole run", ["u", "v", "r"][i]), est_unit[i], &|m| num(Some(m.tau_peak[i])));
+    }
     row("eq 26 κ1 (> 0 holds)".into(), "1/s", &|m| num(m.stability.as_ref().map(|s| s.kappa1)));
     row("status".into(), "", &|m| status_text(&m.status));
 
@@ -111,6 +114,7 @@ pub fn claims_text(r: &ClaimsReport) -> String {
             let mark = match k.pass {
                 Some(true) => "pass",
                 Some(false) => "FAIL",
+                None if k.informational => "info",
                 None => "n/a ",
             };
             let _ = writeln!(out, "  [{mark}] {} — {}", k.description, k.criterion);
