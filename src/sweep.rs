@@ -80,6 +80,10 @@ impl AxisValues {
             if s.num == 0 {
                 return Err("num must be ≥ 1".into());
             }
+            // Before allocating: a grid can never hold more points than this anyway.
+            if s.num as usize > MAX_POINTS {
+                return Err(format!("num must be at most {MAX_POINTS} (the largest grid), got {}", s.num));
+            }
             Ok(())
         };
         let v = match self {
@@ -273,10 +277,16 @@ impl Sweep {
         for (k, a) in spec.axes.iter().enumerate() {
             axes.push(a.values.values().map_err(|m| err(format!("axes[{k}].values"), m))?);
         }
-        let points: usize = axes.iter().map(Vec::len).product();
-        if points > MAX_POINTS {
-            return Err(err("axes", format!("the grid has {points} points; at most {MAX_POINTS} are allowed")));
+        // In u64 with overflow checked: on wasm32 a usize product of 65536 × 65536 wraps to 0.
+        let points = axes.iter().try_fold(1u64, |n, a| n.checked_mul(a.len() as u64)).unwrap_or(u64::MAX);
+        if points > MAX_POINTS as u64 {
+            let dims: Vec<String> = axes.iter().map(|a| a.len().to_string()).collect();
+            return Err(err(
+                "axes",
+                format!("the grid has {} points; at most {MAX_POINTS} are allowed", dims.join(" × ")),
+            ));
         }
+        let points = points as usize;
         let ids: Vec<&str> = spec.base.loops.iter().map(|l| l.id.as_str()).collect();
         if let Some(sel) = &spec.loops {
             if sel.is_empty() {

@@ -259,7 +259,8 @@ pub fn validate(s: &Scenario) -> Report {
         let every = s.recorder.every;
         let mut values: u64 = 0;
         for l in &s.loops {
-            let lp = build_loop(s, l, n_steps, false);
+            // Without a recorder nothing allocates fallibly: an error cannot happen here.
+            let Ok(lp) = build_loop(s, l, n_steps, false) else { continue };
             values += Recorder::samples_for(n_steps, every) * lp.channel_names().len() as u64;
             for rate in lp.rates() {
                 let limit = step_limit(s.integrator.method, rate.re, rate.im);

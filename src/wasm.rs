@@ -1,48 +1,203 @@
 //! The JavaScript API: a thin wasm-bindgen layer over the core, with no logic of its own.
 //!
-//! Every function returns a value or throws a JS `Error` whose message is the core's
-//! validation message (`"path: what is allowed"`); no input reaches a panic, and
-//! `console_error_panic_hook` is installed only to report bugs. Results cross the boundary as
-//! plain objects (JSON-compatible: `null` for absent values) and channels as `Float64Array`
-//! **copies**: they stay valid after `free()` and after further steps. TypeScript types for
-//! configs and results are generated from the Rust types (tsify) into the package's `.d.ts`.
+//! Every function returns a value or throws: an `Error` whose message is the core's validation
+//! message (`"path: what is allowed"`) for a bad config, a `TypeError` or `RangeError` naming
+//! the argument for a bad argument. Results cross the boundary as plain objects (JSON: `null`
+//! for absent values) and channels as `Float64Array` **copies**: they stay valid after `free()`
+//! and after further steps. TypeScript types for configs and results are generated from the
+//! Rust types (tsify) into the package's `.d.ts`.
+//!
+//! # A module that never dies
+//! A JS exception thrown *through* wasm frames (a throwing getter met while Rust reads an
+//! object) or a trap (a Rust panic or a failed allocation, which abort) skips the epilogues
+//! that restore the module's shadow-stack pointer: after a few hundred, every later call fails
+//! with "memory access out of bounds". So nothing here lets either happen:
+//! * JS values are read only by JavaScript: [`to_json`] has them serialised on the JS side
+//!   (`JSON.stringify` with a replacer that enforces [`MAX_JSON_BYTES`], [`MAX_DEPTH`] and
+//!   [`MAX_LENGTH`] *before* anything reaches Rust, and keeps NaN and ±Infinity refusable by
+//!   name) and parsed back into a plain copy, through an import marked `catch`; Rust reads
+//!   only that copy;
+//! * results go back as JSON text parsed by `JSON.parse` (which defines properties, so no
+//!   setter of the page can run), channels through a checked copy;
+//! * arguments are taken as `JsValue` and checked (type, whole, range) instead of letting the
+//!   generated glue coerce them (`2**32` wraps to 0 as a `usize`, `1.9` truncates to 1, a
+//!   number passed as a string traps in the glue);
+//! * the core refuses sizes before allocating, and a recorder that does not fit in memory is a
+//!   config error (see [`crate::sim::recorder::Recorder::try_new`]).
+//!
+//! `console_error_panic_hook` is installed only to report a bug should one remain.
 
 use crate::claims;
 use crate::config::{self, ConfigError, Scenario};
 use crate::control::Compensation;
 use crate::sim::recorder;
-use crate::validate::{validate as validate_scenario, Report};
+use crate::validate::{fmt_num, validate as validate_scenario, Report};
 use crate::{SimOptions, Simulation, Status};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
+
+/// Most bytes of JSON a value passed from JS may take (a paper case is about 4 KB).
+pub const MAX_JSON_BYTES: usize = 1 << 20;
+/// Deepest nesting of a value passed from JS (a sweep spec's deepest number is at level 6).
+pub const MAX_DEPTH: usize = 32;
+/// Longest array in a value passed from JS.
+pub const MAX_LENGTH: usize = 1 << 16;
+
+#[wasm_bindgen(inline_js = r#"
+const describe = (e) => {
+  try {
+    return String(e instanceof Error ? e.message : e).slice(0, 300);
+  } catch {
+    return 'an exception that cannot be shown';
+  }
+};
+const at = (path) => (path === '' ? 'the value' : path);
+
+// A plain copy of `value` (JSON.parse of its JSON), or a thrown *string* saying why not. Caps
+// are enforced while walking, so a huge value is refused after reading about maxBytes of it.
+export function rov_plain(value, maxBytes, maxDepth, maxLength) {
+  const seen = new WeakMap(); // object -> [depth, path]
+  let budget = maxBytes;
+  const spend = (n, path) => {
+    budget -= n;
+    if (budget < 0) throw `${at(path)}: larger than ${maxBytes} bytes of JSON`;
+  };
+  function replacer(key, v) {
+    const parent = seen.get(this);
+    const depth = parent === undefined ? 0 : parent[0] + 1;
+    const path = parent === undefined ? '' : Array.isArray(this) ? `${parent[1]}[${key}]` : parent[1] === '' ? key : `${parent[1]}.${key}`;
+    spend(key.length + 4, path);
+    switch (typeof v) {
+      case 'undefined':
+        return null;
+      case 'boolean':
+        return v;
+      case 'number':
+        if (!Number.isFinite(v)) return String(v); // "NaN", "Infinity": refused by name in Rust
+        spend(String(v).length, path);
+        return v;
+      case 'string':
+        spend(v.length + 2, path);
+        return v;
+      case 'object': {
+        if (v === null) return null;
+        if (depth >= maxDepth) throw `${at(path)}: nested more than ${maxDepth} levels deep`;
+        if (ArrayBuffer.isView(v) && !(v instanceof DataView)) {
+          if (v.length > maxLength) throw `${at(path)}: a list of ${v.length} elements; at most ${maxLength}`;
+          v = Array.from(v);
+        } else if (Array.isArray(v) && v.length > maxLength) {
+          throw `${at(path)}: a list of ${v.length} elements; at most ${maxLength}`;
+        }
+        seen.set(v, [depth, path]);
+        return v;
+      }
+      default:
+        throw `${at(path)}: a ${typeof v} is not a JSON value`;
+    }
+  }
+  let text;
+  try {
+    text = JSON.stringify(value, replacer);
+  } catch (e) {
+    throw typeof e === 'string' ? e : `reading the value threw: ${describe(e)}`;
+  }
+  if (typeof text !== 'string') throw 'the value has no JSON form';
+  return JSON.parse(text);
+}
+
+export function rov_from_json(text) {
+  return JSON.parse(text);
+}
+
+export function rov_copy(view) {
+  return view.slice();
+}
+
+export function rov_now() {
+  return typeof performance === 'object' && performance !== null && typeof performance.now === 'function' ? performance.now() : 0;
+}
+
+export function rov_warn(message) {
+  console.warn(message);
+}
+"#)]
+extern "C" {
+    #[wasm_bindgen(catch)]
+    fn rov_plain(value: &JsValue, max_bytes: f64, max_depth: f64, max_length: f64) -> Result<JsValue, JsValue>;
+    #[wasm_bindgen(catch)]
+    fn rov_from_json(text: &str) -> Result<JsValue, JsValue>;
+    #[wasm_bindgen(catch)]
+    fn rov_copy(view: &js_sys::Float64Array) -> Result<js_sys::Float64Array, JsValue>;
+    #[wasm_bindgen(catch)]
+    fn rov_now() -> Result<f64, JsValue>;
+    #[wasm_bindgen(catch)]
+    fn rov_warn(message: &str) -> Result<(), JsValue>;
+}
 
 #[wasm_bindgen(start)]
 fn start() {
     console_error_panic_hook::set_once();
 }
 
-fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, JsError> {
-    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
+/// What an exported function throws.
+type Throw = JsValue;
+
+fn error(message: impl std::fmt::Display) -> Throw {
+    JsError::new(&message.to_string()).into()
 }
 
-/// A JSON view of a JS value. Configs go through it because serde-wasm-bindgen visits only a
-/// struct's known fields (so it cannot refuse unknown ones) and its errors lose the path. JSON
-/// has no NaN or ±Infinity: they become the strings "NaN", "Infinity", "-Infinity", which the
-/// parser then refuses by name; `undefined` becomes `null`.
-fn js_to_json(v: &JsValue, depth: usize) -> Result<serde_json::Value, ConfigError> {
+fn type_error(message: impl std::fmt::Display) -> Throw {
+    js_sys::TypeError::new(&message.to_string()).into()
+}
+
+fn range_error(message: impl std::fmt::Display) -> Throw {
+    js_sys::RangeError::new(&message.to_string()).into()
+}
+
+/// A string as a message quotes it: at most 40 characters.
+fn quoted(s: &str) -> String {
+    let head: String = s.chars().take(40).collect();
+    if head.len() < s.len() {
+        format!("{head:?}…")
+    } else {
+        format!("{head:?}")
+    }
+}
+
+/// How a message shows an argument it refuses.
+fn shown(v: &JsValue) -> String {
+    if let Some(x) = v.as_f64() {
+        fmt_num(x)
+    } else if let Some(s) = v.as_string() {
+        quoted(&s)
+    } else {
+        v.js_typeof().as_string().unwrap_or_default()
+    }
+}
+
+/// A JSON view of a JS value. JavaScript reads the value (see the module docs) into a plain
+/// copy — `JSON.parse` of its capped `JSON.stringify` — and Rust walks that copy, which has
+/// no getters or proxies left to throw. JSON has no NaN or ±Infinity: they arrive as the
+/// strings "NaN", "Infinity", "-Infinity", which the parser then refuses by name; `undefined`
+/// arrives as `null`.
+fn to_json(v: &JsValue) -> Result<serde_json::Value, ConfigError> {
+    let plain = rov_plain(v, MAX_JSON_BYTES as f64, MAX_DEPTH as f64, MAX_LENGTH as f64).map_err(|e| ConfigError {
+        path: String::new(),
+        message: e.as_string().unwrap_or_else(|| "the value could not be read".into()),
+    })?;
+    Ok(plain_to_json(&plain))
+}
+
+/// Converts a plain copy (only null, booleans, finite numbers, strings, arrays and plain
+/// objects, nested at most [`MAX_DEPTH`] deep) to a JSON value.
+fn plain_to_json(v: &JsValue) -> serde_json::Value {
     use serde_json::Value;
-    if depth > 64 {
-        return Err(ConfigError { path: String::new(), message: "nested more than 64 levels deep".into() });
-    }
-    if v.is_null() || v.is_undefined() {
-        return Ok(Value::Null);
-    }
     if let Some(b) = v.as_bool() {
-        return Ok(Value::Bool(b));
+        return Value::Bool(b);
     }
     if let Some(x) = v.as_f64() {
-        return Ok(match serde_json::Number::from_f64(x) {
+        return match serde_json::Number::from_f64(x) {
             // Whole numbers stay integers so that `every: 10` still reads as a u64.
             Some(_) if x.fract() == 0.0 && x.abs() < 9.007_199_254_740_992e15 => {
                 if x >= 0.0 {
@@ -52,51 +207,62 @@ fn js_to_json(v: &JsValue, depth: usize) -> Result<serde_json::Value, ConfigErro
                 }
             }
             Some(n) => Value::Number(n),
-            None => Value::String(format!("{x}").replace("inf", "Infinity")),
-        });
+            None => Value::Null, // not in a copy from JSON.parse
+        };
     }
     if let Some(s) = v.as_string() {
-        return Ok(Value::String(s));
+        return Value::String(s);
     }
     if js_sys::Array::is_array(v) {
         let a: &js_sys::Array = v.unchecked_ref();
-        return a.iter().map(|e| js_to_json(&e, depth + 1)).collect::<Result<Vec<_>, _>>().map(Value::Array);
+        return Value::Array(a.iter().map(|e| plain_to_json(&e)).collect());
     }
-    if v.is_object() && !v.is_function() {
+    if v.is_object() {
         let mut map = serde_json::Map::new();
         for entry in js_sys::Object::entries(v.unchecked_ref()).iter() {
             let pair: js_sys::Array = entry.unchecked_into();
-            let key = pair.get(0).as_string().unwrap_or_default();
-            map.insert(key, js_to_json(&pair.get(1), depth + 1)?);
+            map.insert(pair.get(0).as_string().unwrap_or_default(), plain_to_json(&pair.get(1)));
         }
-        return Ok(Value::Object(map));
+        return Value::Object(map);
     }
-    Err(ConfigError {
-        path: String::new(),
-        message: format!("expected a JSON-like value, got {}", v.js_typeof().as_string().unwrap_or_default()),
-    })
+    Value::Null
+}
+
+/// A result as a plain JS object: JSON text parsed by `JSON.parse`.
+fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, Throw> {
+    let text = serde_json::to_string(v).map_err(error)?;
+    rov_from_json(&text).map_err(|_| error("the result could not be handed to JavaScript"))
 }
 
 fn scenario_from_js(v: &JsValue) -> Result<Scenario, ConfigError> {
-    config::from_value(&js_to_json(v, 0)?)
+    config::from_value(&to_json(v)?)
 }
 
 fn from_js<T: DeserializeOwned>(v: &JsValue) -> Result<T, ConfigError> {
-    let j = js_to_json(v, 0)?;
+    let j = to_json(v)?;
     serde_path_to_error::deserialize(&j)
         .map_err(|e| ConfigError { path: config::clean_path(&e.path().to_string()), message: e.inner().to_string() })
 }
 
-fn err(e: impl std::fmt::Display) -> JsError {
-    JsError::new(&e.to_string())
+/// A string argument.
+fn string_arg(what: &str, v: &JsValue) -> Result<String, Throw> {
+    v.as_string().ok_or_else(|| type_error(format!("{what} must be a string, got {}", shown(v))))
+}
+
+/// A whole-number argument in `[0, max]`, refused (never wrapped or truncated) otherwise.
+fn whole_arg(what: &str, v: &JsValue, max: f64) -> Result<f64, Throw> {
+    let Some(x) = v.as_f64() else {
+        return Err(type_error(format!("{what} must be a number, got {}", shown(v))));
+    };
+    if !(x.is_finite() && x.fract() == 0.0 && (0.0..=max).contains(&x)) {
+        return Err(range_error(format!("{what} must be a whole number in [0, {}], got {}", fmt_num(max), fmt_num(x))));
+    }
+    Ok(x)
 }
 
 /// Milliseconds from `performance.now()` in a window, a worker or Node; 0 where absent.
 fn now_ms() -> f64 {
-    js_sys::Reflect::get(&js_sys::global(), &JsValue::from_str("performance"))
-        .ok()
-        .and_then(|p| p.dyn_into::<web_sys::Performance>().ok())
-        .map_or(0.0, |p| p.now())
+    rov_now().unwrap_or(0.0)
 }
 
 /// A running scenario: every loop of the config, stepped together.
@@ -111,7 +277,7 @@ impl WasmSimulation {
     /// Validates `config` and sets every loop at t = 0. Throws an `Error` naming the first bad
     /// field; warnings (e.g. a step above a block's stability limit) go to `console.warn`.
     #[wasm_bindgen(constructor)]
-    pub fn new(#[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue) -> Result<WasmSimulation, JsError> {
+    pub fn new(#[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue) -> Result<WasmSimulation, Throw> {
         Self::create(config, true)
     }
 
@@ -119,25 +285,24 @@ impl WasmSimulation {
     #[wasm_bindgen(js_name = metricsOnly)]
     pub fn metrics_only(
         #[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue,
-    ) -> Result<WasmSimulation, JsError> {
+    ) -> Result<WasmSimulation, Throw> {
         Self::create(config, false)
     }
 
-    fn create(config: JsValue, record: bool) -> Result<WasmSimulation, JsError> {
-        let scenario = scenario_from_js(&config).map_err(err)?;
-        let inner = Simulation::with_options(scenario, SimOptions { record }).map_err(err)?;
+    fn create(config: JsValue, record: bool) -> Result<WasmSimulation, Throw> {
+        let scenario = scenario_from_js(&config).map_err(error)?;
+        let inner = Simulation::with_options(scenario, SimOptions { record }).map_err(error)?;
         for w in inner.warnings() {
-            web_sys::console::warn_1(&JsValue::from_str(&format!("rov-sim: {w}")));
+            // A console.warn that throws must not stop the run.
+            let _ = rov_warn(&format!("rov-sim: {w}"));
         }
         Ok(Self { inner, elapsed_ms: 0.0 })
     }
 
     /// Advances every running loop by up to `n` steps (a whole number ≥ 0); returns the status.
     #[wasm_bindgen(unchecked_return_type = "Status")]
-    pub fn step(&mut self, n: f64) -> Result<JsValue, JsError> {
-        if !(n.is_finite() && n >= 0.0 && n.fract() == 0.0 && n <= 9.007_199_254_740_991e15) {
-            return Err(JsError::new(&format!("step(n): n must be a whole number ≥ 0, got {n}")));
-        }
+    pub fn step(&mut self, #[wasm_bindgen(unchecked_param_type = "number")] n: JsValue) -> Result<JsValue, Throw> {
+        let n = whole_arg("step(n): n", &n, 9_007_199_254_740_991.0)?;
         let t0 = now_ms();
         let status = self.inner.step(n as u64);
         self.elapsed_ms += now_ms() - t0;
@@ -146,7 +311,7 @@ impl WasmSimulation {
 
     /// Runs to the end; returns the status.
     #[wasm_bindgen(unchecked_return_type = "Status")]
-    pub fn run(&mut self) -> Result<JsValue, JsError> {
+    pub fn run(&mut self) -> Result<JsValue, Throw> {
         let t0 = now_ms();
         let status = self.inner.run();
         self.elapsed_ms += now_ms() - t0;
@@ -177,19 +342,19 @@ impl WasmSimulation {
 
     /// `running`, `finished`, or `diverged` with the time and cause.
     #[wasm_bindgen(getter, unchecked_return_type = "Status")]
-    pub fn status(&self) -> Result<JsValue, JsError> {
+    pub fn status(&self) -> Result<JsValue, Throw> {
         to_js(&self.inner.status())
     }
 
     /// Metrics of every loop, in config order (a plain object each; a fresh copy per call).
     #[wasm_bindgen(unchecked_return_type = "LoopMetrics[]")]
-    pub fn metrics(&self) -> Result<JsValue, JsError> {
+    pub fn metrics(&self) -> Result<JsValue, Throw> {
         to_js(&self.inner.metrics())
     }
 
     /// Per-loop status, in config order.
     #[wasm_bindgen(js_name = loopStatus, unchecked_return_type = "Status[]")]
-    pub fn loop_status(&self) -> Result<JsValue, JsError> {
+    pub fn loop_status(&self) -> Result<JsValue, Throw> {
         let v: Vec<Status> = self.inner.loops().iter().map(|l| l.status().clone()).collect();
         to_js(&v)
     }
@@ -201,38 +366,54 @@ impl WasmSimulation {
 
     /// Recorded channel names of a loop, in CSV column order.
     #[wasm_bindgen(js_name = channelNames)]
-    pub fn channel_names(&self, loop_id: &str) -> Result<Vec<String>, JsError> {
-        Ok(self.find(loop_id)?.channel_names().into_iter().map(String::from).collect())
+    pub fn channel_names(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] loop_id: JsValue,
+    ) -> Result<Vec<String>, Throw> {
+        let loop_id = string_arg("loop id", &loop_id)?;
+        Ok(self.find(&loop_id)?.channel_names().into_iter().map(String::from).collect())
     }
 
     /// One recorded channel as a new `Float64Array` (a copy of the samples so far).
-    pub fn channel(&self, loop_id: &str, name: &str) -> Result<js_sys::Float64Array, JsError> {
-        let l = self.find(loop_id)?;
-        let rec = l
-            .recorder()
-            .ok_or_else(|| JsError::new("this simulation keeps metrics only (metricsOnly): no channels"))?;
-        let data = rec.channel(name).ok_or_else(|| {
-            JsError::new(&format!("loop {loop_id:?} has no channel {name:?}; it has {}", l.channel_names().join(", ")))
+    pub fn channel(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] loop_id: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+    ) -> Result<js_sys::Float64Array, Throw> {
+        let loop_id = string_arg("loop id", &loop_id)?;
+        let name = string_arg("channel name", &name)?;
+        let l = self.find(&loop_id)?;
+        let rec = l.recorder().ok_or_else(|| error("this simulation keeps metrics only (metricsOnly): no channels"))?;
+        let data = rec.channel(&name).ok_or_else(|| {
+            error(format!(
+                "loop {} has no channel {}; it has {}",
+                quoted(&loop_id),
+                quoted(&name),
+                l.channel_names().join(", ")
+            ))
         })?;
-        Ok(js_sys::Float64Array::from(data))
+        // SAFETY: the view lives only until the copy below returns, and nothing allocates in
+        // wasm memory (which could move it) in between.
+        let view = unsafe { js_sys::Float64Array::view(data) };
+        rov_copy(&view).map_err(|_| range_error(format!("no memory for a copy of {} samples", data.len())))
     }
 
     /// Warnings of the config (also sent to `console.warn` on construction).
     #[wasm_bindgen(unchecked_return_type = "ConfigWarning[]")]
-    pub fn warnings(&self) -> Result<JsValue, JsError> {
+    pub fn warnings(&self) -> Result<JsValue, Throw> {
         to_js(self.inner.warnings())
     }
 
     /// The validated config, with defaults filled in.
     #[wasm_bindgen(unchecked_return_type = "Scenario")]
-    pub fn scenario(&self) -> Result<JsValue, JsError> {
+    pub fn scenario(&self) -> Result<JsValue, Throw> {
         to_js(self.inner.scenario())
     }
 
-    fn find(&self, loop_id: &str) -> Result<&dyn crate::sim::simulation::LoopRun, JsError> {
+    fn find(&self, loop_id: &str) -> Result<&dyn crate::sim::simulation::LoopRun, Throw> {
         self.inner.get(loop_id).ok_or_else(|| {
             let ids: Vec<&str> = self.inner.loops().iter().map(|l| l.id()).collect();
-            JsError::new(&format!("unknown loop {loop_id:?}; loops are {}", ids.join(", ")))
+            error(format!("unknown loop {}; loops are {}", quoted(loop_id), ids.join(", ")))
         })
     }
 }
@@ -248,20 +429,20 @@ pub struct WasmSweep {
 impl WasmSweep {
     /// Checks the spec and every grid point; throws an `Error` naming the field.
     #[wasm_bindgen(constructor)]
-    pub fn new(#[wasm_bindgen(unchecked_param_type = "SweepSpec")] spec: JsValue) -> Result<WasmSweep, JsError> {
-        let spec = crate::sweep::spec_from_value(js_to_json(&spec, 0).map_err(err)?).map_err(err)?;
-        Ok(Self { inner: crate::sweep::Sweep::new(spec).map_err(err)? })
+    pub fn new(#[wasm_bindgen(unchecked_param_type = "SweepSpec")] spec: JsValue) -> Result<WasmSweep, Throw> {
+        let spec = crate::sweep::spec_from_value(to_json(&spec).map_err(error)?).map_err(error)?;
+        Ok(Self { inner: crate::sweep::Sweep::new(spec).map_err(error)? })
     }
 
     /// Number of grid points.
     #[wasm_bindgen(getter)]
-    pub fn size(&self) -> usize {
-        self.inner.len()
+    pub fn size(&self) -> f64 {
+        self.inner.len() as f64
     }
 
     /// The values of each axis.
     #[wasm_bindgen(js_name = axisValues, unchecked_return_type = "number[][]")]
-    pub fn axis_values(&self) -> Result<JsValue, JsError> {
+    pub fn axis_values(&self) -> Result<JsValue, Throw> {
         to_js(self.inner.axis_values())
     }
 
@@ -271,32 +452,40 @@ impl WasmSweep {
         self.inner.metric_columns().to_vec()
     }
 
-    fn check(&self, i: usize) -> Result<(), JsError> {
-        if i < self.inner.len() {
-            Ok(())
+    /// A point index: a whole number below the grid's size.
+    fn index(&self, i: &JsValue) -> Result<usize, Throw> {
+        let n = self.inner.len();
+        let Some(x) = i.as_f64() else {
+            return Err(type_error(format!("point index must be a number, got {}", shown(i))));
+        };
+        if x.is_finite() && x.fract() == 0.0 && x >= 0.0 && x < n as f64 {
+            Ok(x as usize)
+        } else if x.is_finite() && x.fract() == 0.0 {
+            Err(range_error(format!("point index {} out of range: the grid has {n} points", fmt_num(x))))
         } else {
-            Err(JsError::new(&format!("point index {i} out of range: the grid has {} points", self.inner.len())))
+            Err(range_error(format!("point index must be a whole number in [0, {n}), got {}", fmt_num(x))))
         }
     }
 
     /// Axis values at point `i`.
-    pub fn point(&self, i: usize) -> Result<Vec<f64>, JsError> {
-        self.check(i)?;
-        Ok(self.inner.point(i))
+    pub fn point(&self, #[wasm_bindgen(unchecked_param_type = "number")] i: JsValue) -> Result<Vec<f64>, Throw> {
+        Ok(self.inner.point(self.index(&i)?))
     }
 
     /// The full scenario at point `i` (to open it in the main view).
     #[wasm_bindgen(unchecked_return_type = "Scenario")]
-    pub fn scenario(&self, i: usize) -> Result<JsValue, JsError> {
-        self.check(i)?;
-        to_js(&self.inner.scenario(i).map_err(err)?)
+    pub fn scenario(&self, #[wasm_bindgen(unchecked_param_type = "number")] i: JsValue) -> Result<JsValue, Throw> {
+        to_js(&self.inner.scenario(self.index(&i)?).map_err(error)?)
     }
 
     /// Runs point `i`: `{rows, csv}`, one row per loop, and the same rows as CSV lines (each
     /// ending in a newline) exactly as `rov-sim sweep` writes them.
     #[wasm_bindgen(js_name = runPoint, unchecked_return_type = "PointResult")]
-    pub fn run_point(&self, i: usize) -> Result<JsValue, JsError> {
-        self.check(i)?;
+    pub fn run_point(&self, #[wasm_bindgen(unchecked_param_type = "number")] i: JsValue) -> Result<JsValue, Throw> {
+        let i = self.index(&i)?;
+        // `run_point` expects a point `Sweep::new` validated; checking again here keeps a
+        // future change of that contract from becoming a trap.
+        self.inner.scenario(i).map_err(error)?;
         let rows = self.inner.run_point(i);
         let csv = rows.iter().map(|r| self.inner.csv_line(r) + "\n").collect();
         to_js(&crate::sweep::PointResult { rows, csv })
@@ -317,16 +506,17 @@ pub fn presets() -> Vec<String> {
 
 /// A preset scenario by name (`case1`, `case2`, …).
 #[wasm_bindgen(unchecked_return_type = "Scenario")]
-pub fn preset(name: &str) -> Result<JsValue, JsError> {
-    let s = Scenario::preset(name).ok_or_else(|| {
-        JsError::new(&format!("unknown preset {name:?}; choose one of {}", Scenario::PRESETS.join(", ")))
+pub fn preset(#[wasm_bindgen(unchecked_param_type = "string")] name: JsValue) -> Result<JsValue, Throw> {
+    let name = string_arg("preset name", &name)?;
+    let s = Scenario::preset(&name).ok_or_else(|| {
+        error(format!("unknown preset {}; choose one of {}", quoted(&name), Scenario::PRESETS.join(", ")))
     })?;
     to_js(&s)
 }
 
 /// Every problem with a config (not only the first), and its warnings.
 #[wasm_bindgen(unchecked_return_type = "Report")]
-pub fn validate(#[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue) -> Result<JsValue, JsError> {
+pub fn validate(#[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue) -> Result<JsValue, Throw> {
     let report = match scenario_from_js(&config) {
         Ok(s) => validate_scenario(&s),
         Err(e) => Report { errors: vec![e], warnings: vec![] },
@@ -338,16 +528,18 @@ pub fn validate(#[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsVal
 /// (1 or 2), with the compensation reading `"literal"` (default) or `"active"`.
 #[wasm_bindgen(js_name = checkClaims, unchecked_return_type = "ClaimsReport")]
 pub fn check_claims(
-    case: u8,
+    #[wasm_bindgen(unchecked_param_type = "1 | 2")] case: JsValue,
     #[wasm_bindgen(unchecked_param_type = "Compensation | undefined")] compensation: JsValue,
-) -> Result<JsValue, JsError> {
-    if case != 1 && case != 2 {
-        return Err(JsError::new(&format!("case: must be 1 or 2, got {case}")));
-    }
+) -> Result<JsValue, Throw> {
+    let case = match case.as_f64() {
+        Some(x) if x == 1.0 || x == 2.0 => x as u8,
+        Some(x) => return Err(range_error(format!("case: must be 1 or 2, got {}", fmt_num(x)))),
+        None => return Err(type_error(format!("case: must be the number 1 or 2, got {}", shown(&case)))),
+    };
     let reading = if compensation.is_undefined() || compensation.is_null() {
         Compensation::Literal
     } else {
-        from_js::<Compensation>(&compensation).map_err(|e| JsError::new(&format!("compensation: {}", e.message)))?
+        from_js::<Compensation>(&compensation).map_err(|e| error(format!("compensation: {}", e.message)))?
     };
     to_js(&claims::check(case, reading))
 }
@@ -357,20 +549,21 @@ pub fn check_claims(
 #[wasm_bindgen(js_name = stabilityConditions, unchecked_return_type = "StabilityConditions")]
 pub fn stability_conditions(
     #[wasm_bindgen(unchecked_param_type = "CfBsmcGains")] gains: JsValue,
-) -> Result<JsValue, JsError> {
-    let mut j = js_to_json(&gains, 0).map_err(err)?;
+) -> Result<JsValue, Throw> {
+    let mut j = to_json(&gains).map_err(error)?;
     if let Some(o) = j.as_object_mut() {
         o.remove("type");
     }
-    let g: crate::control::CfBsmcGains =
-        serde_path_to_error::deserialize(&j).map_err(|e| JsError::new(&format!("{}: {}", e.path(), e.inner())))?;
+    let g: crate::control::CfBsmcGains = serde_path_to_error::deserialize(&j).map_err(|e| {
+        error(ConfigError { path: config::clean_path(&e.path().to_string()), message: e.inner().to_string() })
+    })?;
     to_js(&crate::control::StabilityConditions::of(&g))
 }
 
 /// The unit of a recorded channel, e.g. `"m"` for `e_x`.
 #[wasm_bindgen(js_name = channelUnit)]
-pub fn channel_unit(name: &str) -> String {
-    recorder::unit(name).to_string()
+pub fn channel_unit(#[wasm_bindgen(unchecked_param_type = "string")] name: JsValue) -> Result<String, Throw> {
+    Ok(recorder::unit(&string_arg("channel name", &name)?).to_string())
 }
 
 /// Bytes of wasm linear memory now (it grows, never shrinks): for leak checks.
@@ -378,7 +571,8 @@ pub fn channel_unit(name: &str) -> String {
 pub fn memory_bytes() -> f64 {
     #[cfg(target_arch = "wasm32")]
     {
-        (core::arch::wasm32::memory_size::<0>() * 65536) as f64
+        // In f64: at the full 4 GiB the byte count does not fit in a wasm32 usize.
+        core::arch::wasm32::memory_size::<0>() as f64 * 65536.0
     }
     #[cfg(not(target_arch = "wasm32"))]
     {

@@ -6,6 +6,7 @@
 //! 10 001 samples, 2.7 MB per loop. [`crate::config`] refuses a scenario whose recorders would
 //! hold more than [`MAX_RECORDED_VALUES`] numbers in all.
 
+use std::collections::TryReserveError;
 use std::io::Write;
 
 /// Upper bound on recorded numbers over all loops of a run: 2²⁶ values, 512 MiB.
@@ -48,9 +49,22 @@ impl Recorder {
     }
 
     pub fn new(names: Vec<&'static str>, n_steps: u64, every: u64) -> Self {
-        let cap = Self::samples_for(n_steps, every) as usize;
-        let data = names.iter().map(|_| Vec::with_capacity(cap)).collect();
-        Self { every, names, data }
+        Self::try_new(names, n_steps, every).expect("memory for the recorder")
+    }
+
+    /// Like [`Recorder::new`], but an allocation that fails is an error, not an abort: in wasm
+    /// an abort is a trap that leaves the instance's stack pointer behind, and all simulations
+    /// of a module share at most 4 GiB.
+    pub fn try_new(names: Vec<&'static str>, n_steps: u64, every: u64) -> Result<Self, TryReserveError> {
+        let cap = usize::try_from(Self::samples_for(n_steps, every)).unwrap_or(usize::MAX);
+        let mut data = Vec::new();
+        data.try_reserve_exact(names.len())?;
+        for _ in &names {
+            let mut col = Vec::new();
+            col.try_reserve_exact(cap)?;
+            data.push(col);
+        }
+        Ok(Self { every, names, data })
     }
 
     /// Whether step `k` of `n` is kept.

@@ -20,6 +20,7 @@ use crate::sim::integrator::{euler, rk4, BlockRate, Method, Stage};
 use crate::sim::recorder::{Recorder, BASE_CHANNELS, ESTIMATE_CHANNELS};
 use crate::validate::validate;
 use serde::{Deserialize, Serialize};
+use std::collections::TryReserveError;
 
 /// Where a loop's run stands.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -80,7 +81,14 @@ struct Run<O, C, const N: usize> {
 }
 
 impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
-    fn new(s: &Scenario, l: &LoopConfig, observer: O, controller: C, n_steps: u64, record: bool) -> Self {
+    fn new(
+        s: &Scenario,
+        l: &LoopConfig,
+        observer: O,
+        controller: C,
+        n_steps: u64,
+        record: bool,
+    ) -> Result<Self, TryReserveError> {
         let plant = Plant { nominal: Nominal::new(&s.plant.nominal), mu: s.plant.model_error };
         let sys = ClosedLoop::new(plant, observer, controller);
         let reference = s.reference.clone();
@@ -118,12 +126,12 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
             sys,
         };
         if record {
-            run.recorder = Some(Recorder::new(run.names(), n_steps, s.recorder.every));
+            run.recorder = Some(Recorder::try_new(run.names(), n_steps, s.recorder.every)?);
         }
         if run.observe(0, &exo0) && n_steps == 0 {
             run.status = Status::Finished;
         }
-        run
+        Ok(run)
     }
 
     fn names(&self) -> Vec<&'static str> {
@@ -292,31 +300,37 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> LoopRun for Run<O
 }
 
 /// Builds one loop's run: the six observer × controller pairings, each monomorphised (with a
-/// state of exactly the length it needs) so the derivative inlines into the integrator.
-pub(crate) fn build_loop(s: &Scenario, l: &LoopConfig, n_steps: u64, record: bool) -> Box<dyn LoopRun> {
+/// state of exactly the length it needs) so the derivative inlines into the integrator. Only
+/// the recorder's allocation can fail (never with `record = false`).
+pub(crate) fn build_loop(
+    s: &Scenario,
+    l: &LoopConfig,
+    n_steps: u64,
+    record: bool,
+) -> Result<Box<dyn LoopRun>, TryReserveError> {
     let nominal = Nominal::new(&s.plant.nominal);
     use ControllerConfig as C;
     use ObserverConfig as O;
-    match (&l.observer, &l.controller) {
+    Ok(match (&l.observer, &l.controller) {
         (O::None {}, C::Traditional(g)) => {
-            Box::new(Run::<_, _, 9>::new(s, l, NoObserver, Bsmc::new(g, &nominal), n_steps, record))
+            Box::new(Run::<_, _, 9>::new(s, l, NoObserver, Bsmc::new(g, &nominal), n_steps, record)?)
         }
         (O::Hgdo(o), C::Traditional(g)) => {
-            Box::new(Run::<_, _, 12>::new(s, l, Hgdo::new(o, &nominal), Bsmc::new(g, &nominal), n_steps, record))
+            Box::new(Run::<_, _, 12>::new(s, l, Hgdo::new(o, &nominal), Bsmc::new(g, &nominal), n_steps, record)?)
         }
         (O::Ftdo(o), C::Traditional(g)) => {
-            Box::new(Run::<_, _, 15>::new(s, l, Ftdo::new(o, &nominal), Bsmc::new(g, &nominal), n_steps, record))
+            Box::new(Run::<_, _, 15>::new(s, l, Ftdo::new(o, &nominal), Bsmc::new(g, &nominal), n_steps, record)?)
         }
         (O::None {}, C::Proposed(g)) => {
-            Box::new(Run::<_, _, 18>::new(s, l, NoObserver, CfBsmc::new(g, &nominal), n_steps, record))
+            Box::new(Run::<_, _, 18>::new(s, l, NoObserver, CfBsmc::new(g, &nominal), n_steps, record)?)
         }
         (O::Hgdo(o), C::Proposed(g)) => {
-            Box::new(Run::<_, _, 21>::new(s, l, Hgdo::new(o, &nominal), CfBsmc::new(g, &nominal), n_steps, record))
+            Box::new(Run::<_, _, 21>::new(s, l, Hgdo::new(o, &nominal), CfBsmc::new(g, &nominal), n_steps, record)?)
         }
         (O::Ftdo(o), C::Proposed(g)) => {
-            Box::new(Run::<_, _, 24>::new(s, l, Ftdo::new(o, &nominal), CfBsmc::new(g, &nominal), n_steps, record))
+            Box::new(Run::<_, _, 24>::new(s, l, Ftdo::new(o, &nominal), CfBsmc::new(g, &nominal), n_steps, record)?)
         }
-    }
+    })
 }
 
 /// Options that do not change the numbers.
@@ -329,6 +343,30 @@ pub struct SimOptions {
 impl Default for SimOptions {
     fn default() -> Self {
         Self { record: true }
+    }
+}
+
+/// The error when the recorders' memory cannot be had: how much, and what to do about it.
+fn no_room_for_recorder(s: &Scenario, n_steps: u64) -> ConfigError {
+    let every = s.recorder.every;
+    let values: u64 = s
+        .loops
+        .iter()
+        .filter_map(|l| build_loop(s, l, n_steps, false).ok())
+        .map(|l| Recorder::samples_for(n_steps, every) * l.channel_names().len() as u64)
+        .sum();
+    let why = if cfg!(target_arch = "wasm32") {
+        "the wasm memory (at most 4 GiB for every live simulation of this module; memory freed is reused, never returned) has no room left for them"
+    } else {
+        "the allocation failed"
+    };
+    ConfigError {
+        path: "recorder.every".into(),
+        message: format!(
+            "the recorded channels need {} MiB ({values} values) and {why}: free() simulations no longer needed, keep fewer samples (recorder.every = {} halves it) or run metrics only",
+            values * 8 / (1 << 20),
+            every.saturating_mul(2)
+        ),
     }
 }
 
@@ -352,7 +390,12 @@ impl Simulation {
             return Err(e);
         }
         let n_steps = scenario.integrator.steps() as u64;
-        let loops = scenario.loops.iter().map(|l| build_loop(&scenario, l, n_steps, opts.record)).collect();
+        let loops = scenario
+            .loops
+            .iter()
+            .map(|l| build_loop(&scenario, l, n_steps, opts.record))
+            .collect::<Result<_, _>>()
+            .map_err(|_| no_room_for_recorder(&scenario, n_steps))?;
         Ok(Self { scenario, loops, n_steps, warnings: report.warnings })
     }
 
