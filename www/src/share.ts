@@ -62,7 +62,34 @@ export function applyPatch<T>(base: T, patch: unknown): T {
     }
     setPath(out, parsePath(entry[0]), sanitize(entry[1], 0));
   }
+  checkShape(base, out, []);
   return out;
+}
+
+const kind = (v: unknown): string => (v === null ? 'null' : Array.isArray(v) ? 'a list' : typeof v === 'object' ? 'an object' : `a ${typeof v}`);
+
+/**
+ * The patched config keeps the preset's structure, which the page's controls rely on: where the
+ * preset has an object or a list, so does the result (its elements shaped like the preset's
+ * first), a tagged object keeps a string `type`, and a number, string or boolean stays a plain
+ * value (of any kind: the core then names a wrong one). Fields the preset lacks (another
+ * variant's, or unknown ones the core refuses) are free. Throws naming the first misfit. (Found
+ * by tests/browser/share-fuzz.test.mjs: `loops[0] = 10` or `loops[1].observer = null` in a link
+ * threw in the controls.)
+ */
+function checkShape(base: unknown, v: unknown, at: Segment[]): void {
+  const where = () => (at.length ? formatPath(at) : 'the configuration');
+  if (Array.isArray(base)) {
+    if (!Array.isArray(v)) throw new Error(`${where()} must be a list, not ${kind(v)}`);
+    if (base.length > 0) v.forEach((x, i) => checkShape(base[Math.min(i, base.length - 1)], x, [...at, i]));
+  } else if (isPlainObject(base)) {
+    if (!isPlainObject(v)) throw new Error(`${where()} must be an object, not ${kind(v)}`);
+    if (typeof base.type === 'string' && typeof v.type !== 'string') throw new Error(`${formatPath([...at, 'type'])} must be a string`);
+    // Fields of the same name have the same kind in every variant (`center`, `k1`, `scale` …).
+    for (const k of Object.keys(v)) if (Object.hasOwn(base, k)) checkShape(base[k], v[k], [...at, k]);
+  } else if (v !== null && typeof v === 'object') {
+    throw new Error(`${where()} must be a plain value, not ${kind(v)}`);
+  }
 }
 
 // JSON values only, rebuilt as plain objects (drops nothing JSON.parse could make, but makes
