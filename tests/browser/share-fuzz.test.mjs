@@ -133,12 +133,22 @@ function pageChecks() {
   if (!['loading', 'running', 'finished', 'invalid', 'error'].includes(state)) wrong.push(`status ${state}`);
   const rejected = JSON.parse(sessionStorage.getItem('__fuzzRejections') ?? '[]');
   if (rejected.length) wrong.push(`unhandled rejection: ${rejected[0]}`);
+  const errors = JSON.parse(sessionStorage.getItem('__fuzzErrors') ?? '[]');
+  if (errors.length) wrong.push(`page error: ${errors[0]}`);
   return wrong;
 }
 
 // Installed before the page's own scripts on every load.
 function initScript() {
   window.__protoKeys = Object.getOwnPropertyNames(Object.prototype).length;
+  // Exceptions of the page's listeners, seen by the case that caused them.
+  addEventListener('error', (e) => {
+    // Chromium's benign layout notice, not an exception (Playwright does not report it either).
+    if (/^ResizeObserver loop/.test(e.message)) return;
+    const all = JSON.parse(sessionStorage.getItem('__fuzzErrors') ?? '[]');
+    all.push(String(e.message).slice(0, 300));
+    sessionStorage.setItem('__fuzzErrors', JSON.stringify(all));
+  });
   addEventListener('unhandledrejection', (e) => {
     const all = JSON.parse(sessionStorage.getItem('__fuzzRejections') ?? '[]');
     all.push(String(e.reason?.stack ?? e.reason).slice(0, 300));
@@ -168,6 +178,11 @@ test(`share links: ${CASES} hostile hashes through hashchange and ${LOADS} real 
   await page.addInitScript({ content: `(${initScript})(); window.__fuzzChecks = ${pageChecks};` });
   await page.goto(site.url);
   assert.equal(await settled(page), 'finished');
+  // The renderer's main-thread CPU time, a figure that does not depend on the machine's load.
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Performance.enable', { timeDomain: 'threadTicks' });
+  const threadTime = async () => (await cdp.send('Performance.getMetrics')).metrics.find((m) => m.name === 'ThreadTime').value;
+  const cpu0 = await threadTime();
   const t0 = performance.now();
   const stats = { hashchanges: 0, alerts: 0, batches: 0, reloads: 0 };
   for (let start = 0; start < CASES; start += BATCH) {
@@ -222,6 +237,8 @@ test(`share links: ${CASES} hostile hashes through hashchange and ${LOADS} real 
     assert.deepEqual(page.problems, [], `after batch ${stats.batches}`);
   }
   const t1 = performance.now();
+  const cpu = await threadTime() - cpu0;
+  await cdp.detach();
   // Real loads: a fresh document for each link (embed included), checked once it has read the
   // link, and every tenth until its run has settled.
   for (let i = 0; i < LOADS; i++) {
@@ -233,10 +250,13 @@ test(`share links: ${CASES} hostile hashes through hashchange and ${LOADS} real 
     const wrong = await page.evaluate(() => window.__fuzzChecks());
     assert.deepEqual(wrong, [], `load ${i}: ${hash.slice(0, 300)}`);
   }
-  assert.deepEqual(page.problems, []);
+  // Leaving a page while it still fetches (a worker of the map view) aborts that request:
+  // the test's doing, not the page's.
+  assert.deepEqual(page.problems.filter((p) => !/^request failed: .* net::ERR_ABORTED$/.test(p)), []);
   const t2 = performance.now();
   console.log(`share-link fuzz (seed ${SEED}): ${stats.hashchanges} hashes through hashchange in ${((t1 - t0) / 1000).toFixed(1)} s `
-    + `(${stats.alerts} showed the link alert, ${stats.reloads} page reloads, ${stats.batches} batches settled), `
+    + `(${(cpu / stats.hashchanges * 1000).toFixed(1)} ms of the renderer's main-thread CPU each; ${stats.alerts} showed the link alert, `
+    + `${stats.reloads} page reloads, ${stats.batches} batches settled), `
     + `${LOADS} real loads in ${((t2 - t1) / 1000).toFixed(1)} s; no page error, no unhandled rejection, no markup from a link`);
   await page.close();
 });

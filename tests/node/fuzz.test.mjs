@@ -306,6 +306,7 @@ test(`fuzz the JS API: ${ONLY === null ? CASES : 1} seeded cases (seed ${SEED})`
   let warned = 0;
   console.warn = () => warned++;
   const t0 = performance.now();
+  const cpu0 = process.cpuUsage();
   const kinds = [configCase, specCase, argsCase];
   for (let i = ONLY ?? 0; i < (ONLY === null ? CASES : ONLY + 1); i++) {
     const r = generator(caseSeed(i));
@@ -327,8 +328,9 @@ test(`fuzz the JS API: ${ONLY === null ? CASES : 1} seeded cases (seed ${SEED})`
   sim.free();
   sw.free();
   const s = (performance.now() - t0) / 1000;
+  const cpu = process.cpuUsage(cpu0);
   console.warn = warn;
-  console.log(`fuzz (seed ${SEED}): ${stats.cases} cases in ${s.toFixed(1)} s (${(stats.cases / s).toFixed(0)}/s): `
+  console.log(`fuzz (seed ${SEED}): ${stats.cases} cases in ${s.toFixed(1)} s, ${((cpu.user + cpu.system) / 1e6).toFixed(1)} s of CPU: `
     + `${stats.configs} configs (${stats.ran} ran), ${stats.specs} sweep specs (${stats.sweeps} built), ${stats.argCases} argument cases `
     + `(${stats.skipped} valid claims checks skipped); ${stats.calls} calls: ${stats.returned} returned, ${stats.threw} threw an Error, `
     + `${warned} warnings, 0 traps; wasm memory ${(memoryBefore / 2 ** 20).toFixed(1)} → ${(rov.memoryBytes() / 2 ** 20).toFixed(1)} MiB`);

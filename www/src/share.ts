@@ -72,10 +72,12 @@ const kind = (v: unknown): string => (v === null ? 'null' : Array.isArray(v) ? '
  * The patched config keeps the preset's structure, which the page's controls rely on: where the
  * preset has an object or a list, so does the result (its elements shaped like the preset's
  * first), a tagged object keeps a string `type`, and a number, string or boolean stays a plain
- * value (of any kind: the core then names a wrong one). Fields the preset lacks (another
- * variant's, or unknown ones the core refuses) are free. Throws naming the first misfit. (Found
- * by tests/browser/share-fuzz.test.mjs: `loops[0] = 10` or `loops[1].observer = null` in a link
- * threw in the controls.)
+ * value (of any kind: the core then names a wrong one); an object of the same variant keeps its
+ * objects and lists. Fields the preset lacks (another variant's, or unknown ones the core
+ * refuses) are free, and missing plain values are the core's to name. Throws naming the first
+ * misfit. (Found
+ * by tests/browser/share-fuzz.test.mjs: `loops[0] = 10`, `loops[0] = {"radius": -1}` or
+ * `loops[1].observer = null` in a link threw in the controls.)
  */
 function checkShape(base: unknown, v: unknown, at: Segment[]): void {
   const where = () => (at.length ? formatPath(at) : 'the configuration');
@@ -87,6 +89,12 @@ function checkShape(base: unknown, v: unknown, at: Segment[]): void {
     if (typeof base.type === 'string' && typeof v.type !== 'string') throw new Error(`${formatPath([...at, 'type'])} must be a string`);
     // Fields of the same name have the same kind in every variant (`center`, `k1`, `scale` …).
     for (const k of Object.keys(v)) if (Object.hasOwn(base, k)) checkShape(base[k], v[k], [...at, k]);
+    // The same variant keeps its objects and lists (a loop its observer and controller).
+    if (typeof base.type !== 'string' || base.type === v.type) {
+      for (const [k, x] of Object.entries(base)) {
+        if (x !== null && typeof x === 'object' && !Object.hasOwn(v, k)) throw new Error(`${formatPath([...at, k])} is missing`);
+      }
+    }
   } else if (v !== null && typeof v === 'object') {
     throw new Error(`${where()} must be a plain value, not ${kind(v)}`);
   }
