@@ -108,6 +108,10 @@ impl AxisValues {
             if s.num == 0 {
                 return Err("num must be ≥ 1".into());
             }
+            // Before allocating: a grid can never hold more points than this anyway.
+            if s.num as usize > MAX_POINTS {
+                return Err(format!("num must be at most {MAX_POINTS} (the largest grid), got {}", s.num));
+            }
             Ok(())
         };
         let v = match self {

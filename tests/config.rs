@@ -88,7 +88,7 @@ fn each_invalid_field_gives_its_message() {
         (Box::new(|v| v["integrator"]["t_end"] = json!(-5.0)), "integrator.t_end: must be > 0 (s), got -5"),
         (
             Box::new(|v| v["integrator"]["dt"] = json!(1e-6)),
-            "integrator.dt: t_end / dt = 100000000 steps; at most 10000000 are allowed (use dt ≥ 0.00001 s)",
+            "integrator.dt: t_end / dt = 100000000 steps; at most 10000000 are allowed (use dt ≥ 0.00001 s or a shorter t_end)",
         ),
         (
             Box::new(|v| v["integrator"]["control_period"] = json!(0.0015)),
@@ -193,6 +193,43 @@ fn unknown_fields_are_rejected() {
 }
 
 #[test]
+fn huge_and_tiny_numbers_read_in_scientific_notation() {
+    // Rust prints 1e308 as 309 digits and 1e-300 as 301; a message must stay readable, and
+    // t_end / dt overflowing to infinity must not read "inf steps".
+    let e = errors_after(|v| {
+        v["plant"]["model_error"] = json!(-1e308);
+        v["integrator"]["t_end"] = json!(1e308);
+        v["integrator"]["dt"] = json!(1e-300);
+        v["metrics"]["band"] = json!(-1e-300);
+    });
+    assert_eq!(
+        e,
+        [
+            "plant.model_error: must be > −1, got -1e308",
+            "integrator.dt: t_end / dt = more than 1.8e308 steps; at most 10000000 are allowed (use dt ≥ 1e301 s or a shorter t_end)",
+            "metrics.band: must be > 0, got -1e-300",
+        ]
+    );
+    let e = errors_after(|v| {
+        v["integrator"]["t_end"] = json!(1e20);
+        v["integrator"]["dt"] = json!(0.5);
+    });
+    assert_eq!(
+        e,
+        ["integrator.dt: t_end / dt = 2.000e20 steps; at most 10000000 are allowed (use dt ≥ 10000000000000 s or a shorter t_end)"]
+    );
+    let e = errors_after(|v| v["loops"][0]["id"] = json!("é".repeat(100_000)));
+    assert!(
+        e[0].starts_with("loops[0].id: must be 1–64 characters") && e[0].ends_with("… (100000 characters)"),
+        "{e:?}"
+    );
+    assert!(e[0].len() < 300, "{} bytes", e[0].len());
+    for m in e {
+        assert!(!m.contains("inf"), "{m}");
+    }
+}
+
+#[test]
 fn non_finite_numbers_from_code_are_refused() {
     // JSON cannot carry NaN, but a struct built in code (or from JS) can.
     let mut s = Scenario::paper_case(1);
@@ -213,7 +250,8 @@ fn non_finite_numbers_from_code_are_refused() {
 
 #[test]
 fn large_step_warns_then_diverges_cleanly() {
-    // HGDO yaw rate 1/(K·m33) = 1148 1/s: RK4 is stable below 2.785/1148 = 2.43 ms.
+    // HGDO yaw rate in closed loop 1/(K·m33·(1 + μ)) = 1044 1/s: RK4 is stable below
+    // 2.785/1044 = 2.67 ms.
     let mut s = Scenario::paper_case(1);
     s.loops = vec![s.loops[1].clone()];
     s.integrator.dt = 0.005;
@@ -221,7 +259,7 @@ fn large_step_warns_then_diverges_cleanly() {
     let report = validate(&s);
     assert!(report.errors.is_empty());
     let w: Vec<String> = report.warnings.iter().map(|w| w.to_string()).collect();
-    assert!(w.iter().any(|w| w.contains("HGDO yaw channel") && w.contains("2.426e-3 s")), "{w:?}");
+    assert!(w.iter().any(|w| w.contains("HGDO yaw channel") && w.contains("2.669e-3 s")), "{w:?}");
     let mut sim = Simulation::new(s).unwrap();
     sim.run();
     let Status::Diverged { t, cause } = sim.status() else { panic!("expected divergence, got {:?}", sim.status()) };
@@ -236,14 +274,45 @@ fn large_step_warns_then_diverges_cleanly() {
     assert!(matches!(m[0].status, Status::Diverged { .. }));
     assert!(m[0].max_abs_error_ss.is_none(), "the steady-state window was never reached");
 
-    // At 2.5 ms (just above the estimate: μ = 0.1 keeps the real rate a little lower) and
-    // 2 ms the same loop runs; well above, it must not.
+    // At 2 ms the same loop runs; well above, it must not.
     for (dt, ok) in [(0.002, true), (0.01, false)] {
         let mut s = Scenario::paper_case(1);
         s.loops = vec![s.loops[1].clone()];
         s.integrator.dt = dt;
         let mut sim = Simulation::new(s).unwrap();
         assert_eq!(sim.run() == Status::Finished, ok, "dt = {dt}");
+    }
+}
+
+/// RK4's step limit on `x' = −x` (the real-axis root of |R(z)| = 1).
+const RK4_REAL_LIMIT: f64 = 2.785293563;
+
+#[test]
+fn hgdo_step_limit_counts_the_model_error() {
+    // In closed loop the HGDO's yaw error decays at 1/(K·m33·(1 + μ)) (observer::hgdo), so
+    // RK4's limit is 2.785·K·m33·(1 + μ): 2.669 ms in case 1, 3.397 ms in case 2. Just below
+    // it (and at the 2.5 ms and 3 ms that used to warn) no warning and the run finishes; 2 %
+    // above it, where |R(h·λ)| = 1.09 per step, it warns and the yaw mode blows up.
+    let warned = |s: &Scenario| {
+        let r = validate(s);
+        assert!(r.errors.is_empty(), "{:?}", r.errors);
+        r.warnings.iter().any(|w| w.message.contains("HGDO yaw channel"))
+    };
+    for (case, mu) in [(1u8, 0.1), (2, 0.4)] {
+        let limit = RK4_REAL_LIMIT * 0.001 * 0.871 * (1.0 + mu);
+        let old = if case == 1 { 0.0025 } else { 0.003 };
+        for (dt, above) in [(old, false), (0.99 * limit, false), (1.02 * limit, true)] {
+            let mut s = Scenario::paper_case(case);
+            s.loops = vec![s.loops[1].clone()];
+            s.integrator.dt = dt;
+            assert_eq!(warned(&s), above, "case {case}, dt = {dt}");
+            let status = Simulation::new(s).unwrap().run();
+            if above {
+                assert!(matches!(status, Status::Diverged { .. }), "case {case}, dt = {dt}: {status:?}");
+            } else {
+                assert_eq!(status, Status::Finished, "case {case}, dt = {dt}");
+            }
+        }
     }
 }
 
