@@ -2,34 +2,15 @@
 // Time plots share one cursor and one zoom; the x-y plot is a fixed, equal-aspect overview.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
-import type { LoopData } from './protocol';
-import { h, clear } from './dom';
-import { fmt, REF_COLOR, REF_DASH, type LoopStyle } from './format';
-import type { Panel } from './share';
+import { h, clear } from '../../shared/dom';
+import { fmt, REF_COLOR, REF_DASH } from '../../shared/format';
+import type { Panel } from '../../shared/share';
+import { LOG_FLOOR, MARKERS, axisSize, decadesOnly, logTicks } from './axes';
+import { chartSpecs, col, padTo, type ChartSpec, type PlotLoop } from './specs';
+import { drawXYMarkers, equalize, xyPath } from './xy';
 
-export interface PlotLoop {
-  id: string;
-  style: LoopStyle;
-  data: LoopData;
-}
 
-interface SeriesSpec {
-  label: string;
-  color: string;
-  dash: number[];
-  width: number;
-  values: ArrayLike<number | null>;
-}
-
-interface ChartSpec {
-  name: string;
-  panel: Panel;
-  title: string;
-  yLabel: string;
-  unit: string;
-  log: boolean;
-  series: SeriesSpec[];
-}
+export type { PlotLoop } from './specs';
 
 export interface ChartHandle {
   name: string;
@@ -40,61 +21,6 @@ export interface ChartHandle {
 }
 
 const SYNC = uPlot.sync('rov-t');
-const LOG_FLOOR = 1e-8; // |e| below this is drawn at the floor: a log axis cannot show 0
-
-const DOFS = [
-  { k: 'u', name: 'surge', unit: 'N' },
-  { k: 'v', name: 'sway', unit: 'N' },
-  { k: 'r', name: 'yaw', unit: 'N·m' },
-];
-const POSE = [
-  { ch: 'x', ref: 'x_d', err: 'e_x', sym: 'x', unit: 'm' },
-  { ch: 'y', ref: 'y_d', err: 'e_y', sym: 'y', unit: 'm' },
-  { ch: 'psi', ref: 'psi_d', err: 'e_psi', sym: 'ψ', unit: 'rad' },
-];
-
-const col = (d: LoopData, name: string): Float64Array | undefined => {
-  const i = d.names.indexOf(name);
-  return i < 0 ? undefined : d.channels[i];
-};
-
-// Each axis is as wide as its longest tick label, so small values like 2.4e-3 never clip.
-function axisSize(self: uPlot, values: string[] | null, axisIdx: number, cycleNum: number): number {
-  const axis = self.axes[axisIdx] as uPlot.Axis & { _size?: number };
-  if (cycleNum > 1 && axis._size) return axis._size;
-  let size = 10 + 8;
-  const longest = (values ?? []).reduce((a, v) => (v.length > a.length ? v : a), '');
-  if (longest) {
-    self.ctx.font = '12px system-ui, sans-serif';
-    size += self.ctx.measureText(longest).width / devicePixelRatio;
-  }
-  return Math.ceil(size) + 22;
-}
-
-// Legend markers drawn as a short line in the series' own style (solid, dashed or dotted).
-const MARKERS: uPlot.Legend.Markers = {
-  width: 3,
-  dash: (u, i) => {
-    const d = u.series[i].dash;
-    return !d || d.length === 0 ? 'solid' : d[0] <= 3 ? 'dotted' : 'dashed';
-  },
-};
-
-const isDecade = (v: number): boolean => Math.abs(Math.log10(v) - Math.round(Math.log10(v))) < 1e-6;
-
-// Log axes: label decades only, and every 2nd or 3rd one when the plot is short, so labels
-// never overlap; grid lines on decades only (uPlot's minor 2…9 lines would fill the plot).
-const logTicks = (u: uPlot, splits: number[]): string[] => {
-  const decades = splits.filter(isDecade);
-  const room = Math.max(1, u.bbox.height / devicePixelRatio / 14);
-  const step = Math.max(1, Math.ceil(decades.length / room));
-  return splits.map((v) => {
-    if (!isDecade(v)) return '';
-    const e = Math.round(Math.log10(v));
-    return e % step === 0 ? `1e${e}` : '';
-  });
-};
-const decadesOnly = (_u: uPlot, splits: number[]): (number | null)[] => splits.map((v) => (isDecade(v) ? v : null));
 
 export class Plots {
   private handles = new Map<string, ChartHandle>();
@@ -114,7 +40,7 @@ export class Plots {
 
   /** Draws (or redraws in place) every chart for a run. */
   update(loops: PlotLoop[], log: boolean, logEst: boolean): void {
-    const specs = this.specs(loops, log, logEst);
+    const specs = chartSpecs(loops, log, logEst);
     const seen = new Set<string>(['traj-xy']);
     this.drawXY(loops); // first: the paper's Fig. 4a is the x-y plane
     for (const spec of specs) {
@@ -159,55 +85,6 @@ export class Plots {
     }
   }
 
-  private specs(loops: PlotLoop[], log: boolean, logEst: boolean): ChartSpec[] {
-    const out: ChartSpec[] = [];
-    const ref = loops[0]?.data;
-    POSE.forEach((p) => {
-      const series: SeriesSpec[] = [];
-      const r = ref && col(ref, p.ref);
-      if (r) series.push({ label: 'reference', color: REF_COLOR, dash: REF_DASH, width: 1.5, values: r });
-      for (const l of loops) series.push(this.loopSeries(l, col(l.data, p.ch)));
-      out.push({ name: `traj-${p.ch}`, panel: 'trajectory', title: `${p.sym} against time`, yLabel: `${p.sym} (${p.unit})`, unit: p.unit, log: false, series });
-    });
-    DOFS.forEach((d) => {
-      const series: SeriesSpec[] = [];
-      for (const l of loops) {
-        const td = col(l.data, `taud_${d.k}`);
-        const th = col(l.data, `taudhat_${d.k}`);
-        if (!td || !th) continue;
-        const e = new Float64Array(td.length);
-        for (let i = 0; i < td.length; i++) e[i] = logEst ? Math.max(Math.abs(td[i] - th[i]), LOG_FLOOR) : td[i] - th[i];
-        series.push(this.loopSeries(l, e));
-      }
-      if (series.length) {
-        out.push({
-          name: `est-${d.k}`, panel: 'estimation', title: `${d.name} estimation error`,
-          yLabel: logEst ? `|τ_d − τ̂_d| ${d.name} (${d.unit}, log)` : `τ_d − τ̂_d ${d.name} (${d.unit})`, unit: d.unit, log: logEst, series,
-        });
-      }
-    });
-    POSE.forEach((p) => {
-      const series = loops.map((l) => {
-        const e = col(l.data, p.err);
-        if (!e || !log) return this.loopSeries(l, e);
-        const a: (number | null)[] = new Array(e.length);
-        for (let i = 0; i < e.length; i++) a[i] = Number.isFinite(e[i]) ? Math.max(Math.abs(e[i]), LOG_FLOOR) : null;
-        return this.loopSeries(l, a);
-      });
-      out.push({
-        name: `err-${p.ch}`, panel: 'tracking', title: `${p.sym} tracking error`,
-        yLabel: log ? `|${p.sym} − ${p.sym}_d| (${p.unit}, log)` : `${p.sym} − ${p.sym}_d (${p.unit})`, unit: p.unit, log, series,
-      });
-    });
-    DOFS.forEach((d) => {
-      out.push({ name: `tau-${d.k}`, panel: 'inputs', title: `control input τ_${d.k}`, yLabel: `τ_${d.k} (${d.unit})`, unit: d.unit, log: false, series: loops.map((l) => this.loopSeries(l, col(l.data, `tau_${d.k}`))) });
-    });
-    return out;
-  }
-
-  private loopSeries(l: PlotLoop, values: ArrayLike<number | null> | undefined): SeriesSpec {
-    return { label: l.id, color: l.style.color, dash: l.style.dash, width: 1.75, values: values ?? [] };
-  }
 
   private host(spec: { name: string; panel: Panel; title: string }, aria: string): HTMLElement | null {
     const panel = this.panels[spec.panel];
@@ -327,22 +204,6 @@ export class Plots {
     const data = [null, ...series.map((s) => [s.x, s.y])] as unknown as uPlot.AlignedData;
     this.handles.get(spec.name)?.u.destroy();
     clear(host);
-    const path: uPlot.Series.PathBuilder = (u, si) => {
-      const [xs, ys] = (u.data as unknown as [Float64Array, Float64Array][])[si];
-      const p = new Path2D();
-      let pen = false;
-      let lx = NaN, ly = NaN;
-      for (let i = 0; i < xs.length; i++) {
-        if (!Number.isFinite(xs[i]) || !Number.isFinite(ys[i])) { pen = false; continue; }
-        const px = u.valToPos(xs[i], 'x', true);
-        const py = u.valToPos(ys[i], 'y', true);
-        // Skip sub-pixel moves: 10⁴ points per loop collapse to what can be seen.
-        if (pen && Math.abs(px - lx) < 0.5 && Math.abs(py - ly) < 0.5 && i < xs.length - 1) continue;
-        if (pen) p.lineTo(px, py); else p.moveTo(px, py);
-        pen = true; lx = px; ly = py;
-      }
-      return { stroke: p, fill: null, clip: null };
-    };
     const opts: uPlot.Options = {
       mode: 2,
       width: Math.max(this.embed ? 120 : 200, host.clientWidth),
@@ -363,11 +224,11 @@ export class Plots {
         ...series.map((s) => ({
           label: s.label, stroke: s.color, width: s.width, dash: s.dash,
           facets: [{ scale: 'x', auto: false }, { scale: 'y', auto: false }],
-          paths: path, points: { show: false },
+          paths: xyPath, points: { show: false },
         })),
       ],
       hooks: {
-        draw: [(u) => this.drawMarkers(u)],
+        draw: [(u) => this.xy && drawXYMarkers(u, this.xy.loops, this.xy.idx)],
         ready: [(u) => equalize(u, cx, cy, half)],
         setSize: [(u) => equalize(u, cx, cy, half)],
       },
@@ -379,25 +240,6 @@ export class Plots {
     if (this.embed) this.fit(u, host, true);
   }
 
-  // The scrubber's time on the x-y plot: a dot per loop.
-  private drawMarkers(u: uPlot): void {
-    if (!this.xy || this.xy.idx < 0) return;
-    const ctx = u.ctx;
-    const i = this.xy.idx;
-    ctx.save();
-    for (const l of this.xy.loops) {
-      const x = col(l.data, 'x'), y = col(l.data, 'y');
-      if (!x || !y || i >= x.length) continue;
-      ctx.beginPath();
-      ctx.arc(u.valToPos(x[i], 'x', true), u.valToPos(y[i], 'y', true), 5 * devicePixelRatio, 0, 2 * Math.PI);
-      ctx.fillStyle = l.style.color;
-      ctx.strokeStyle = '#fff';
-      ctx.lineWidth = 1.5 * devicePixelRatio;
-      ctx.fill();
-      ctx.stroke();
-    }
-    ctx.restore();
-  }
 
   private height(host: HTMLElement, square: boolean): number {
     if (this.embed) return Math.max(80, square ? Math.min(host.clientHeight, host.clientWidth) : host.clientHeight);
@@ -410,31 +252,4 @@ export class Plots {
     const height = this.height(host, square);
     if (Math.abs(u.width - width) > 1 || Math.abs(u.height - height) > 1) u.setSize({ width, height });
   }
-}
-
-// Sets the x-y spans so one metre is as long on both axes. Changing the spans can change the
-// tick labels and so the plot's size, which calls this again: converge, don't recurse.
-let equalizing = false;
-function equalize(u: uPlot, cx: number, cy: number, half: number): void {
-  if (equalizing) return;
-  const w = Math.max(1, u.bbox.width), hgt = Math.max(1, u.bbox.height);
-  const hx = half * Math.max(1, w / hgt), hy = half * Math.max(1, hgt / w);
-  const near = (a: number | undefined, b: number) => a !== undefined && Math.abs(a - b) < half * 1e-3;
-  if (near(u.scales.x.min, cx - hx) && near(u.scales.x.max, cx + hx) && near(u.scales.y.min, cy - hy) && near(u.scales.y.max, cy + hy)) return;
-  equalizing = true;
-  try {
-    u.batch(() => {
-      u.setScale('x', { min: cx - hx, max: cx + hx });
-      u.setScale('y', { min: cy - hy, max: cy + hy });
-    });
-  } finally {
-    equalizing = false;
-  }
-}
-
-function padTo(values: ArrayLike<number | null>, n: number): ArrayLike<number | null> {
-  if (values.length === n) return values;
-  const out: (number | null)[] = new Array(n).fill(null);
-  for (let i = 0; i < Math.min(n, values.length); i++) out[i] = values[i];
-  return out;
 }

@@ -1,9 +1,9 @@
 // Top view of the vehicles along their paths: hull outline and heading for each loop, the
 // reference vehicle dashed. Play/pause and a time scrubber; the scrubber also moves the plot
 // cursors (through onTime).
-import type { PlotLoop } from './plots';
-import { h } from './dom';
-import { REF_COLOR, REF_DASH, fmt } from './format';
+import type { PlotLoop } from './plots/plots';
+import { h } from '../shared/dom';
+import { REF_COLOR, REF_DASH, fmt } from '../shared/format';
 
 const SPEEDS = [1, 2, 5, 10, 20];
 const BG = '#ffffff';

@@ -2,7 +2,7 @@
 // Float64Arrays (copies made by the wasm API), so a finished run costs no structured clone.
 import type {
   ClaimsReport, Compensation, LoopMetrics, Report, Scenario, StabilityConditions,
-} from '../pkg/rov_sim.js';
+} from '../../pkg/rov_sim.js';
 
 /** Eq 26 for one loop: the core's answer, its error for malformed gains, or null (no proposed controller). */
 export type StabilityEntry = StabilityConditions | { error: string } | null;

@@ -1,9 +1,9 @@
 // What a robustness map can sweep and show: the parameter choices (built from the base
 // scenario's own loops, with the labels and units of params.ts), and the core's metric groups
 // (src/sweep.rs METRIC_GROUPS) with their units per DOF.
-import type { Scenario } from '../pkg/rov_sim.js';
-import { CONTROLLER, DOF, INTEGRATOR, OBSERVER, REFERENCE, VEHICLE, DISTURBANCE, type Field } from './params';
-import { getPath } from './paths';
+import type { Scenario } from '../../pkg/rov_sim.js';
+import { CONTROLLER, DOF, INTEGRATOR, OBSERVER, REFERENCE, VEHICLE, DISTURBANCE, type Field } from '../shared/params';
+import { getPath } from '../shared/paths';
 
 export type Spacing = 'lin' | 'log';
 

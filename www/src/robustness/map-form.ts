@@ -1,12 +1,11 @@
 // The robustness map's settings form: two axes (a parameter from the base's own list or any
 // config path, a range, a number of points, linear or log spacing), the loops, and what the
 // maps show. It only reads what is typed into the settings; the core judges it.
-import { parseNumber } from './controls';
-import { clear, h, lineSample, nextId } from './dom';
-import { loopStyle } from './format';
+import { clear, h, lineSample, nextId } from '../shared/dom';
+import { loopStyle } from '../shared/format';
 import { METRICS, describePath, metricGroup, paramChoices, unitText, type ParamChoice } from './map-params';
 import type { AxisSetting, MapSettings } from './map-settings';
-import { CONTROLLER_LABEL, OBSERVER_LABEL } from './params';
+import { CONTROLLER_LABEL, OBSERVER_LABEL, parseNumber } from '../shared/params';
 import type { Base } from './robustness';
 
 interface AxisInputs {

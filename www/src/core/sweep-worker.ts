@@ -2,8 +2,8 @@
 // other worker of the pool, so any worker can run any point and the results are bit-identical.
 // Each `run` is one grid point, run to the end in one call (~0.2 s for three loops of 100 s);
 // the pool is cancelled by terminating it, so no chunking is needed here.
-import init, { Sweep } from '../pkg/rov_sim.js';
-import type { SweepSpec } from '../pkg/rov_sim.js';
+import init, { Sweep } from '../../pkg/rov_sim.js';
+import type { SweepSpec } from '../../pkg/rov_sim.js';
 import type { FromSweepWorker, SweepInfo, ToSweepWorker } from './sweep-protocol';
 
 const scope = self as unknown as {

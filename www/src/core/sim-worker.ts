@@ -3,8 +3,8 @@
 // `run` bumps `latest` and the run in flight stops at its next chunk boundary.
 import init, {
   Simulation, channelUnit, checkClaims, preset, presets, stabilityConditions, validate, version,
-} from '../pkg/rov_sim.js';
-import type { CfBsmcGains, ClaimsReport, Scenario } from '../pkg/rov_sim.js';
+} from '../../pkg/rov_sim.js';
+import type { CfBsmcGains, ClaimsReport, Scenario } from '../../pkg/rov_sim.js';
 import { claimsKey, type FromWorker, type LoopData, type StabilityEntry, type ToWorker } from './protocol';
 
 // Steps per chunk: ~10 ms for Case 1's three loops, so a cancel lands within a frame or so.

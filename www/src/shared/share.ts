@@ -5,7 +5,8 @@
 // and same-length arrays are diffed member by member; anything else (a changed `type`, a loop
 // added) is replaced whole. JSON keeps every double exact, so the link reproduces the numbers.
 // Everything read here is untrusted: parsed strictly, size-limited, never inserted as HTML.
-import { compactMap, parseMap, type MapSettings } from './map-settings';
+// The map part is opaque here (views own their settings): the caller passes it in compact
+// form and gives the reader that checks it.
 import { deepEqual, formatPath, isPlainObject, parsePath, setPath, clone, type Segment } from './paths';
 
 export type Patch = [string, unknown][];
@@ -22,8 +23,8 @@ export interface LinkState {
   /** Log scale on the estimation-error plots. */
   logEst: boolean;
   embed: Panel[] | null;
-  /** Robustness map settings; null: the defaults. */
-  map: MapSettings | null;
+  /** Robustness map settings in their link form (checked by the `readMap` given); null: the defaults. */
+  map: unknown;
   /** The tab to show; null: the Playground. */
   view: View | null;
 }
@@ -107,8 +108,7 @@ export function encodeLink(s: LinkState): string {
   if (s.log) parts.push('log=1');
   if (s.logEst) parts.push('loge=1');
   if (s.embed) parts.push(`embed=${s.embed.join(',')}`);
-  const map = s.map ? compactMap(s.map) : null;
-  if (map !== null) parts.push(`m=${b64urlEncode(JSON.stringify(map))}`);
+  if (s.map !== null && s.map !== undefined) parts.push(`m=${b64urlEncode(JSON.stringify(s.map))}`);
   if (s.view) parts.push(`view=${s.view}`);
   return parts.join('&');
 }
@@ -118,7 +118,7 @@ export function encodeLink(s: LinkState): string {
  * shows it and falls back to the preset. Unknown presets are reported here; a patch that
  * does not validate is reported by the core later.
  */
-export function decodeLink(hash: string, presets: string[], fallback: string): { state: LinkState; problems: string[]; mapProblem: string | null } {
+export function decodeLink(hash: string, presets: string[], fallback: string, readMap: (raw: unknown) => unknown = (x) => x): { state: LinkState; problems: string[]; mapProblem: string | null } {
   const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null, map: null, view: null };
   const problems: string[] = [];
   let mapProblem: string | null = null;
@@ -167,7 +167,7 @@ export function decodeLink(hash: string, presets: string[], fallback: string): {
   const m = q.get('m');
   if (m !== null) {
     try {
-      state.map = parseMap(JSON.parse(b64urlDecode(m)));
+      state.map = readMap(JSON.parse(b64urlDecode(m)));
     } catch (e) {
       mapProblem = `the robustness map settings in the link could not be read (${e instanceof Error ? e.message : String(e)})`;
     }

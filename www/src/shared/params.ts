@@ -129,3 +129,13 @@ export const OTHER: Field[] = [
 
 export const OBSERVER_LABEL: Record<string, string> = { ftdo: 'FTDO (eq 5–7)', hgdo: 'HGDO (eq 30)', none: 'none' };
 export const CONTROLLER_LABEL: Record<string, string> = { proposed: 'proposed: command-filtered BSMC (eq 14–24)', traditional: 'traditional BSMC (eq 31)' };
+
+/**
+ * A typed number, or the raw text when it is not one: the core then refuses it with its own
+ * message (e.g. `invalid type: string "abc", expected f64`), shown beside the field.
+ */
+export function parseNumber(text: string): number | string {
+  const t = text.trim();
+  const n = Number(t);
+  return t !== '' && Number.isFinite(n) ? n : t;
+}

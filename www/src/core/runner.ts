@@ -1,6 +1,6 @@
 // The page's side of the worker: numbers each run request, drops answers to superseded ones,
 // and caches the claims per case + reading (they depend on nothing else).
-import type { ClaimsReport, Compensation, Scenario } from '../pkg/rov_sim.js';
+import type { ClaimsReport, Compensation, Scenario } from '../../pkg/rov_sim.js';
 import { claimsKey, type FromWorker, type RunResult, type ToWorker } from './protocol';
 
 export interface RunnerEvents {
@@ -19,7 +19,7 @@ export class Runner {
   private claimsAsked = new Set<string>();
 
   constructor(private on: RunnerEvents) {
-    this.worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module', name: 'rov-sim core' });
+    this.worker = new Worker(new URL('./sim-worker.ts', import.meta.url), { type: 'module', name: 'rov-sim core' });
     this.worker.onmessage = (e: MessageEvent<FromWorker>) => this.receive(e.data);
     this.worker.onerror = (e) => this.on.error(`the simulation worker failed: ${e.message || 'unknown error'}`, true);
   }

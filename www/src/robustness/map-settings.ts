@@ -1,7 +1,7 @@
 // The robustness map's settings: defaults, the spec they give the core, and their compact form
 // in share links. Link content is untrusted: `parseMap` accepts only the exact shape below and
 // throws a readable reason otherwise (the page then shows it and uses the defaults).
-import type { Scenario, SweepSpec } from '../pkg/rov_sim.js';
+import type { Scenario, SweepSpec } from '../../pkg/rov_sim.js';
 import { METRICS, type Spacing } from './map-params';
 
 export interface AxisSetting {

@@ -1,10 +1,10 @@
 // The three tables: per-loop metrics, the paper's five claims, eq 26's stability conditions.
 // Every number is the core's; each numeric cell carries its exact value in data-value.
-import type { ClaimsReport, LoopMetrics, StabilityConditions } from '../pkg/rov_sim.js';
-import type { StabilityEntry } from './protocol';
-import { append, clear, h, lineSample } from './dom';
-import { exact, fmt, type LoopStyle } from './format';
-import { getPath } from './paths';
+import type { ClaimsReport, LoopMetrics, StabilityConditions } from '../../pkg/rov_sim.js';
+import type { StabilityEntry } from '../core/protocol';
+import { append, clear, h, lineSample } from '../shared/dom';
+import { exact, fmt, type LoopStyle } from '../shared/format';
+import { getPath } from '../shared/paths';
 
 interface Row { label: string; unit: string; key: string; dofs?: boolean; text?: boolean }
 

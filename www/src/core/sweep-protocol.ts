@@ -1,7 +1,7 @@
 // Messages between the page and the sweep workers. One script plays two roles: pool workers
 // run the grid points they are handed, one at a time; the "planner" (a single long-lived
 // worker) validates the settings as they are typed and answers `scenario(i)` for a click.
-import type { Scenario, SweepRow, SweepSpec } from '../pkg/rov_sim.js';
+import type { Scenario, SweepRow, SweepSpec } from '../../pkg/rov_sim.js';
 
 /** What the core says about a spec it accepted. */
 export interface SweepInfo {

@@ -3,7 +3,7 @@
 // (the next index goes to whichever worker finishes first, so slow regions of the grid do not
 // leave a worker idle). Cancel terminates the pool. The planner is one more worker that stays:
 // it validates settings while they are typed and looks up a point's scenario for a click.
-import type { Scenario, SweepRow, SweepSpec } from '../pkg/rov_sim.js';
+import type { Scenario, SweepRow, SweepSpec } from '../../pkg/rov_sim.js';
 import type { FromSweepWorker, SweepInfo, ToSweepWorker } from './sweep-protocol';
 
 const spawn = (name: string): Worker => new Worker(new URL('./sweep-worker.ts', import.meta.url), { type: 'module', name });

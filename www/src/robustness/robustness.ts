@@ -3,18 +3,16 @@
 // never checks values itself: the core's `new Sweep(spec)` message is shown (from the planner
 // worker, as the settings are typed). Clicking a cell opens that point's scenario in the
 // Playground; the CSV is the core's own lines, so it equals `rov-sim sweep` byte for byte.
-import type { Scenario, SweepRow, SweepSpec } from '../pkg/rov_sim.js';
-import { lutCanvas, makeScale, type Scale } from './colormap';
-import { byId, clear, h, lineSample, nextId } from './dom';
-import { download } from './export';
-import { fmt, loopStyle } from './format';
-import { Heatmap, drawCell, type CellState } from './heatmap';
-import { MapForm, short } from './map-form';
-import { columnOf, describePath, metricGroup, metricName, metricUnit, unitText } from './map-params';
+import type { Scenario, SweepSpec } from '../../pkg/rov_sim.js';
+import { Planner, SweepPool, poolSize, type PointDone } from '../core/sweep-pool';
+import type { SweepInfo } from '../core/sweep-protocol';
+import { byId, clear, h } from '../shared/dom';
+import { download } from '../shared/export';
+import { fmt } from '../shared/format';
+import { MapForm } from './map-form';
+import { describePath } from './map-params';
 import { DEFAULT_MAP, buildSpec, cloneMap, sameBase, type MapSettings } from './map-settings';
-import { CONTROLLER_LABEL, OBSERVER_LABEL } from './params';
-import { Planner, SweepPool, poolSize, type PointDone } from './sweep-pool';
-import type { SweepInfo } from './sweep-protocol';
+import { MapSet, fmtDuration, type MapRun } from './maps';
 
 export interface Base {
   config: Scenario;
@@ -32,30 +30,6 @@ export interface RobustnessHost {
   changed(): void;
 }
 
-interface MapRun {
-  spec: SweepSpec;
-  loops: string[];
-  info: SweepInfo | null;
-  rows: (SweepRow[] | null)[];
-  csv: (string | null)[];
-  done: number;
-  t0: number;
-  wallMs: number | null;
-  workers: number;
-  axes: { label: string; unit: string }[];
-  state: 'starting' | 'running' | 'finished' | 'cancelled' | 'error';
-}
-
-interface MapView {
-  id: string;
-  hm: Heatmap;
-  fig: HTMLElement;
-  host: HTMLElement;
-  tip: HTMLElement;
-  range: HTMLElement;
-  readout: HTMLElement;
-}
-
 const VALIDATE_MS = 300;
 // Loop-steps per second per worker for the time estimate before a first map has measured it
 // (three loops of 10⁵ RK4 steps take ~0.2 s in Chromium's wasm on this project's CI machine).
@@ -66,7 +40,7 @@ export class Robustness {
   private planner: Planner;
   private pool: SweepPool | null = null;
   private run: MapRun | null = null;
-  private maps: MapView[] = [];
+  private mapSet: MapSet;
   private form: MapForm;
   private choicesKey = '';
   private validateTimer = 0;
@@ -89,7 +63,6 @@ export class Robustness {
   private csvBtn = byId<HTMLButtonElement>('map-csv');
   private specBtn = byId<HTMLButtonElement>('map-spec');
   private mapsEl = byId('maps');
-  private keyEl = byId('map-key');
 
   constructor(private host: RobustnessHost) {
     this.planner = new Planner((m) => this.showIssue(m));
@@ -112,7 +85,7 @@ export class Robustness {
         this.scheduleDraw();
       }
     }).observe(this.mapsEl);
-    this.renderKey();
+    this.mapSet = new MapSet(this.mapsEl, byId('map-key'), (i) => void this.openPoint(i));
     this.setStatus('idle', 'Set the map up and press Run map.');
   }
 
@@ -223,7 +196,7 @@ export class Robustness {
         run.csv = new Array(info.size).fill(null);
         run.state = 'running';
         this.showIssue(null);
-        this.setupMaps();
+        this.mapSet.setup(run);
         this.progress.max = info.size;
         this.scheduleDraw();
       },
@@ -303,157 +276,17 @@ export class Robustness {
   }
 
   // ---------------------------------------------------------------- maps
-
-  private setupMaps(): void {
-    const run = this.run!;
-    clear(this.mapsEl);
-    const baseLoops = run.spec.base.loops;
-    this.maps = run.loops.map((id) => {
-      const i = baseLoops.findIndex((l) => l.id === id);
-      const l = baseLoops[i];
-      const st = loopStyle(i);
-      const readout = h('p', { class: 'map-readout', id: nextId('mro'), 'aria-live': 'polite' }, 'Hover a cell, or focus the map and use the arrow keys; click or Enter opens the point in the Playground.');
-      const tip = h('div', { class: 'map-tip', role: 'tooltip', id: nextId('mtip'), hidden: true });
-      const mapHost = h('div', { class: 'map-host' });
-      const range = h('p', { class: 'map-range' });
-      const fig = h('figure', { class: 'map', 'data-loop': id },
-        h('figcaption', {}, lineSample(st.color, st.dash, 3), ' ', h('code', {}, id), ` — ${short(OBSERVER_LABEL[l.observer.type])} + ${short(CONTROLLER_LABEL[l.controller.type])}`),
-        mapHost, range, readout);
-      const hm = new Heatmap(mapHost, `heat map of ${id}`, {
-        active: (p) => this.showPoint(view, p),
-        open: (p) => void this.openPoint(p),
-      });
-      hm.canvas.setAttribute('aria-describedby', readout.id);
-      mapHost.append(tip);
-      const view: MapView = { id, hm, fig, host: mapHost, tip, range, readout };
-      this.mapsEl.append(fig);
-      return view;
-    });
-  }
-
   private scheduleDraw(): void {
     if (this.drawQueued) return;
     this.drawQueued = true;
     requestAnimationFrame(() => {
       this.drawQueued = false;
-      this.draw();
+      const run = this.run;
+      if (!run?.info) return;
+      if (run.state === 'running') this.progressText(run);
+      this.mapSet.draw(run, this.settings);
     });
   }
-
-  private cell(run: MapRun, i: number, id: string, col: number): { state: CellState; value: number | null; row: SweepRow | null } {
-    const row = run.rows[i]?.find((r) => r.loop_id === id) ?? null;
-    if (!row) return { state: 'pending', value: null, row };
-    const v = col >= 0 ? row.metrics[col] : null;
-    const value = typeof v === 'number' && Number.isFinite(v) ? v : null;
-    if (row.status.state === 'diverged') return { state: 'diverged', value, row };
-    return { state: value === null ? 'missing' : 'value', value, row };
-  }
-
-  private draw(): void {
-    const run = this.run;
-    if (!run?.info) return;
-    if (run.state === 'running') this.progressText(run);
-    const g = metricGroup(this.settings.metric);
-    const col = run.info.columns.indexOf(columnOf(g, this.settings.dof));
-    const unit = metricUnit(g, this.settings.dof);
-    const n = run.info.size;
-    const log = this.settings.color === 'log';
-    const perLoop = this.maps.map((m) => {
-      const values: number[] = [];
-      let diverged = 0, missing = 0, pending = 0;
-      for (let i = 0; i < n; i++) {
-        const c = this.cell(run, i, m.id, col);
-        if (c.state === 'value') values.push(c.value!);
-        else if (c.state === 'diverged') diverged++;
-        else if (c.state === 'missing') missing++;
-        else pending++;
-      }
-      return { values, diverged, missing, pending, own: makeScale(values, log) };
-    });
-    const shared = this.settings.scale === 'shared' ? makeScale(perLoop.flatMap((p) => p.values), log) : null;
-    const [xs, ys = []] = run.info.axisValues;
-    const [ax, ay] = run.axes;
-    this.maps.forEach((m, k) => {
-      const p = perLoop[k];
-      const scale: Scale | null = this.settings.scale === 'shared' ? shared : p.own;
-      m.hm.set({
-        xs, ys,
-        xTitle: axisTitle(ax),
-        yTitle: ay ? axisTitle(ay) : '',
-        barTitle: `${metricName(g, this.settings.dof)} (${unitText(unit)})`,
-        state: (i) => this.cell(run, i, m.id, col).state,
-        value: (i) => this.cell(run, i, m.id, col).value,
-        scale,
-      });
-      const parts: string[] = [];
-      if (p.own) {
-        const ratio = p.own.lo > 0 ? ` (×${fmt(p.own.hi / p.own.lo, 3)})` : '';
-        parts.push(`This loop: ${fmt(p.own.lo)} to ${fmt(p.own.hi)} ${unit}${ratio} over ${p.values.length} point(s).`);
-      } else parts.push(p.pending === n ? 'Not computed yet.' : `No value at any point: ${g.missing}.`);
-      if (scale) {
-        parts.push(`Colour (${this.settings.scale === 'shared' ? 'shared by all maps' : 'this map’s own'}, ${scale.log ? 'log' : 'linear'}${log && !scale.log ? ', as some values are ≤ 0' : ''}): ${fmt(scale.lo)} ${unit} dark purple to ${fmt(scale.hi)} ${unit} yellow.`);
-      }
-      parts.push(`${p.diverged} diverged, ${p.missing} without a value${p.pending ? `, ${p.pending} not computed yet` : ''}.`);
-      m.range.textContent = parts.join(' ');
-      m.hm.canvas.setAttribute('aria-label', `heat map of ${m.id}: ${metricName(g, this.settings.dof)} over ${run.axes.map((a) => a.label).join(' and ')}; arrow keys move between cells, Enter opens the cell in the Playground`);
-      Object.assign(m.fig.dataset, {
-        lo: p.own ? String(p.own.lo) : '', hi: p.own ? String(p.own.hi) : '', diverged: String(p.diverged), missing: String(p.missing), pending: String(p.pending),
-        scaleLo: scale ? String(scale.lo) : '', scaleHi: scale ? String(scale.hi) : '', scaleLog: scale ? String(scale.log) : '',
-      });
-    });
-  }
-
-  private pointValues(run: MapRun, i: number): number[] {
-    const axes = run.info?.axisValues ?? [];
-    const out: number[] = [];
-    let rest = i;
-    for (let k = axes.length - 1; k >= 0; k--) {
-      out[k] = axes[k][rest % axes[k].length];
-      rest = Math.floor(rest / axes[k].length);
-    }
-    return out;
-  }
-
-  describe(id: string, i: number): string {
-    const run = this.run;
-    if (!run?.info) return '';
-    const g = metricGroup(this.settings.metric);
-    const col = run.info.columns.indexOf(columnOf(g, this.settings.dof));
-    const unit = metricUnit(g, this.settings.dof);
-    const c = this.cell(run, i, id, col);
-    const where = this.pointValues(run, i).map((v, k) => `${run.axes[k].label} = ${fmtWithUnit(v, run.axes[k].unit)}`).join(', ');
-    const lines = [`${id}, grid index ${i} of ${run.info.size} points: ${where}`];
-    const name = metricName(g, this.settings.dof);
-    if (c.state === 'pending') lines.push(`${name}: not computed yet`);
-    else if (c.value !== null) lines.push(`${name} = ${fmt(c.value)} ${unit}${c.state === 'diverged' ? ' (until the divergence)' : ''}`);
-    else lines.push(`${name}: no value (${g.missing})`);
-    const s = c.row?.status as { state: string; t?: number; cause?: string } | undefined;
-    if (s) lines.push(s.state === 'diverged' ? `status: diverged at t = ${fmt(s.t)} s (${s.cause ?? 'cause not given'})` : `status: ${s.state}`);
-    lines.push('Click or press Enter to open it in the Playground.');
-    return lines.join('\n');
-  }
-
-  private showPoint(m: MapView, i: number | null): void {
-    if (i === null) {
-      m.tip.hidden = true;
-      return;
-    }
-    const text = this.describe(m.id, i);
-    m.readout.textContent = text;
-    m.tip.textContent = text;
-    m.tip.hidden = false;
-    const c = m.hm.centre(i);
-    if (!c) return;
-    // Beside the cell, flipped to stay inside the map.
-    const w = m.tip.offsetWidth;
-    const hh = m.tip.offsetHeight;
-    const W = m.host.clientWidth;
-    const left = c.x + 14 + w <= W ? c.x + 14 : Math.max(0, c.x - 14 - w);
-    const top = Math.max(0, c.y - hh - 10);
-    m.tip.style.left = `${left}px`;
-    m.tip.style.top = `${top}px`;
-  }
-
   private async openPoint(i: number): Promise<void> {
     const run = this.run;
     if (!run) return;
@@ -466,23 +299,6 @@ export class Robustness {
       this.showIssue(`could not open point ${i}: ${e instanceof Error ? e.message : String(e)}`);
     }
   }
-
-  private renderKey(): void {
-    const swatch = (st: CellState) => {
-      const c = h('canvas', { class: 'swatch', width: 36, height: 36, 'aria-hidden': 'true' });
-      const ctx = c.getContext('2d');
-      if (ctx) drawCell(ctx, st, null, 0, 0, 36, 36, 2);
-      return c;
-    };
-    clear(this.keyEl);
-    this.keyEl.append(h('ul', {},
-      h('li', {}, ramp(), ' colour: the metric, viridis (colour-blind safe), dark purple = low, yellow = high'),
-      h('li', {}, swatch('diverged'), ' ✕ diverged (left the divergence bound; hover for the time)'),
-      h('li', {}, swatch('missing'), ' hatched: finished, but the metric has no value there'),
-      h('li', {}, swatch('pending'), ' plain grey: not computed (yet)')));
-  }
-
-  // ---------------------------------------------------------------- exports
 
   /** The map as `rov-sim sweep` writes it: header, then every point's rows in index order. */
   csvText(): string | null {
@@ -505,21 +321,3 @@ export class Robustness {
 // What the form's choices depend on: the base's loops (and which run), disturbance and reference types.
 const baseKey = (b: Base): string =>
   JSON.stringify([b.config.loops.map((l) => [l.id, l.observer.type, l.controller.type]), b.running, b.config.disturbance.type, b.config.reference.type]);
-
-function ramp(): HTMLCanvasElement {
-  const c = h('canvas', { class: 'ramp', width: 256, height: 1, 'aria-hidden': 'true' });
-  c.getContext('2d')?.drawImage(lutCanvas(), 0, 0);
-  return c;
-}
-
-
-const axisTitle = (a: { label: string; unit: string }): string => `${a.label} (${a.unit === '?' ? 'unit of the config field' : unitText(a.unit)})`;
-
-const fmtWithUnit = (v: number, unit: string): string => (unit === '' || unit === '?' ? fmt(v) : `${fmt(v)} ${unit}`);
-
-function fmtDuration(s: number): string {
-  if (!Number.isFinite(s)) return '…';
-  if (s < 60) return `${s.toFixed(s < 10 ? 1 : 0)} s`;
-  const m = Math.floor(s / 60);
-  return `${m} min ${Math.round(s - 60 * m)} s`;
-}
