@@ -391,3 +391,37 @@ pub fn memory_bytes() -> f64 {
 pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
+
+/// Streaming, for the page's live plots: a run's new samples while it steps, all channels of a
+/// loop in one copy (one boundary crossing and one transferable buffer per chunk, instead of
+/// one `channel` call per channel).
+#[wasm_bindgen(js_class = Simulation)]
+impl WasmSimulation {
+    /// Samples recorded so far by loop `loop_id` (0 for a metrics-only simulation).
+    #[wasm_bindgen(js_name = recordedLength)]
+    pub fn recorded_length(&self, loop_id: &str) -> Result<usize, JsError> {
+        Ok(self.find(loop_id)?.recorder().map_or(0, |r| r.len()))
+    }
+
+    /// Samples `start..recordedLength(loop_id)` of every channel of loop `loop_id`, channel after
+    /// channel in `channelNames` order, as one new `Float64Array` of
+    /// `channels × (recordedLength − start)` values (a copy: exact bits, valid after `free()`).
+    /// Concatenating the chunks of successive calls gives what `channel` returns at the end.
+    #[wasm_bindgen(js_name = channelsSince)]
+    pub fn channels_since(&self, loop_id: &str, start: usize) -> Result<js_sys::Float64Array, JsError> {
+        let rec = self
+            .find(loop_id)?
+            .recorder()
+            .ok_or_else(|| JsError::new("this simulation keeps metrics only (metricsOnly): no channels"))?;
+        let len = rec.len();
+        if start > len {
+            return Err(JsError::new(&format!("channelsSince: start must be ≤ {len} (samples recorded), got {start}")));
+        }
+        let n = len - start;
+        let out = js_sys::Float64Array::new_with_length((n * rec.names().len()) as u32);
+        for (k, (_, data)) in rec.channels().enumerate() {
+            out.subarray((k * n) as u32, ((k + 1) * n) as u32).copy_from(&data[start..]);
+        }
+        Ok(out)
+    }
+}
