@@ -6,7 +6,7 @@ PORT ?= 8080
 CARGO ?= cargo
 NPM_CI = npm ci --no-audit --no-fund --prefix www
 
-.PHONY: play site wasm-web wasm-node test test-native test-node test-browser bench bench-wasm compare clean
+.PHONY: play site wasm-web wasm-node test test-native test-node test-browser screenshots bench bench-wasm compare clean
 
 play: site
 	node www/serve.mjs www/dist $(PORT)
@@ -38,6 +38,11 @@ test-node: wasm-node
 test-browser: site
 	$(CARGO) build --release
 	node --test tests/browser/
+
+# The README's screenshots (docs/screenshots/): written only here, never by `make test`.
+screenshots: site
+	ROV_SCREENSHOTS=1 node --test tests/browser/share.test.mjs
+	ROV_SCREENSHOTS=1 node tests/browser/robustness-perf.mjs
 
 bench:
 	$(CARGO) bench --bench step

@@ -1,6 +1,7 @@
 // Static build: relative asset URLs (base './') so dist/ works from any host and sub-path,
 // ES-module worker (it imports the wasm-bindgen ES module), no CDN, no runtime server logic.
 import { defineConfig, type Plugin } from 'vite';
+import { renderTemplates } from './build/equations.mjs';
 
 // A Content-Security-Policy for the built page only (the dev server injects inline scripts).
 // Defence in depth for share links: nothing but our own files may run, and wasm may compile.
@@ -22,9 +23,16 @@ const csp = (): Plugin => ({
   transformIndexHtml: (html) => html.replace('<meta charset="utf-8">', `<meta charset="utf-8">\n  <meta http-equiv="Content-Security-Policy" content="${CSP}">`),
 });
 
+// The paper's equations as MathML, rendered at build time (and by the dev server) into
+// <template> elements that the page clones beside each block's parameters.
+const equations = (): Plugin => ({
+  name: 'rov-equations',
+  transformIndexHtml: (html) => html.replace('<!-- equations -->', renderTemplates()),
+});
+
 export default defineConfig({
   base: './',
-  plugins: [csp()],
+  plugins: [csp(), equations()],
   worker: { format: 'es' },
   build: {
     outDir: 'dist',

@@ -12,6 +12,8 @@ export const DIST = join(ROOT, 'www', 'dist');
 export const NATIVE = join(ROOT, 'target', 'release', 'rov-sim');
 export const SHOTS = join(ROOT, 'docs', 'screenshots');
 export const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+/** The README's screenshots are written only on request (`make screenshots`). */
+export const SAVE_SCREENSHOTS = process.env.ROV_SCREENSHOTS === '1';
 
 const require = createRequire(new URL('../../www/package.json', import.meta.url));
 
@@ -45,6 +47,15 @@ export async function launch() {
       '--disable-sync', '--no-first-run', '--disable-quic', '--disable-dev-shm-usage'],
     viewport: { width: 1400, height: 1000 },
     acceptDownloads: true,
+  });
+  // The first-visit tour is dismissed in every page (it would sit over what tests click),
+  // except where a test asks for it (sessionStorage 'rov-test-tour', kept across reloads).
+  await context.addInitScript(() => {
+    try {
+      if (!sessionStorage.getItem('rov-test-tour')) localStorage.setItem('rov-sim.tour', 'done');
+    } catch {
+      // opaque origins have no storage
+    }
   });
   return {
     context,
@@ -160,3 +171,26 @@ export function parseCsv(text) {
 }
 
 export const PALETTE = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000', '#8C6D1F'];
+
+/** Saves a screenshot for the README when asked to (ROV_SCREENSHOTS=1); otherwise nothing. */
+export async function screenshot(page, name, opts = {}) {
+  if (!SAVE_SCREENSHOTS) return;
+  const { mkdirSync } = await import('node:fs');
+  mkdirSync(SHOTS, { recursive: true });
+  await page.screenshot({ path: join(SHOTS, name), ...opts });
+}
+
+/**
+ * axe-core (npm @axe-core/playwright) on the page or a part of it: the violations of impact
+ * serious or moderate (and critical), as { id, impact, help, nodes: [target…] }.
+ */
+export async function axeViolations(page, { include = null, exclude = [] } = {}) {
+  const { AxeBuilder } = require('@axe-core/playwright');
+  let b = new AxeBuilder({ page });
+  if (include) b = b.include(include);
+  for (const x of exclude) b = b.exclude(x);
+  const r = await b.analyze();
+  return r.violations
+    .filter((v) => ['critical', 'serious', 'moderate'].includes(v.impact))
+    .map((v) => ({ id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.slice(0, 5).map((n) => n.target.join(' ')) }));
+}

@@ -105,12 +105,17 @@ test('CSV export holds every channel of a loop, equal to the CLI\'s CSV; PNG exp
       }
     });
   }
-  const png = await downloadOf(page, 'button[data-png="err-x"]');
-  assert.equal(png.name, 'rov-sim_err-x.png');
-  assert.deepEqual([...png.bytes.subarray(0, 8)], [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
-  assert.equal(png.bytes.toString('latin1', 12, 16), 'IHDR');
-  const [w, h] = [png.bytes.readUInt32BE(16), png.bytes.readUInt32BE(20)];
-  assert.ok(w > 200 && h > 150, `PNG ${w}×${h}`);
+  // PNG at 2× and 3× the plot's on-screen pixels (title and legend drawn around it).
+  const cssWidth = await page.$eval('[data-chart="err-x"]', (el) => el.clientWidth);
+  for (const scale of [2, 3]) {
+    const png = await downloadOf(page, `button[data-png="err-x"][data-scale="${scale}"]`);
+    assert.equal(png.name, `rov-sim_err-x@${scale}x.png`);
+    assert.deepEqual([...png.bytes.subarray(0, 8)], [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
+    assert.equal(png.bytes.toString('latin1', 12, 16), 'IHDR');
+    const [w, h] = [png.bytes.readUInt32BE(16), png.bytes.readUInt32BE(20)];
+    assert.equal(w, Math.round(Math.max(240, cssWidth) * scale), `PNG width at ${scale}×`);
+    assert.ok(h > 150 * scale, `PNG ${w}×${h}`);
+  }
 });
 
 test('the claims table matches the CLI\'s claims check', async () => {
@@ -262,24 +267,122 @@ test('animation: play advances, the scrubber moves the plot cursors', async () =
   assert.ok(ink[0].colored > 300);
 });
 
-test('zoom is shared: dragging across one time plot zooms them all; double-click zooms out', async () => {
-  const range = (name) => page.getAttribute(`[data-chart="${name}"]`, 'data-x-range');
+const spanOf = async (name) => (await page.getAttribute(`[data-chart="${name}"]`, 'data-x-range')).split(',').map(Number);
+const yOf = async (name) => (await page.getAttribute(`[data-chart="${name}"]`, 'data-y-range')).split(',').map(Number);
+
+/** Wheel events as a trackpad pinch or Ctrl+wheel sends them, at a point of the plot. */
+async function wheelAt(locator, fx, fy, deltaY, mods = {}) {
+  await locator.evaluate((el, { fx, fy, deltaY, mods }) => {
+    const r = el.getBoundingClientRect();
+    el.dispatchEvent(new WheelEvent('wheel', { bubbles: true, cancelable: true, clientX: r.left + fx * r.width, clientY: r.top + fy * r.height, deltaY, ...mods }));
+  }, { fx, fy, deltaY, mods });
+}
+
+test('zoom and pan: Ctrl+wheel zooms time on every plot, drag pans, Shift+wheel zooms one plot\'s y, Shift+drag selects, double-click resets', async () => {
+  const over = page.locator('[data-chart="err-x"] .u-over');
+  await over.scrollIntoViewIfNeeded();
+  const [a0, b0] = await spanOf('err-x');
+  assert.ok(a0 <= 0 && b0 >= 100, `starts at the whole run: ${a0}…${b0}`);
+  const yFull = await yOf('err-x');
+  // A plain wheel over a plot nobody chose scrolls the page: no zoom.
+  await wheelAt(over, 0.5, 0.5, -200);
+  assert.deepEqual(await spanOf('err-x'), [a0, b0]);
+  // Ctrl+wheel (pinch) zooms in about the pointer: at 25 % of the span, t ≈ 25 s stays put.
+  await wheelAt(over, 0.25, 0.5, -300, { ctrlKey: true });
+  const [a1, b1] = await spanOf('err-x');
+  assert.ok(b1 - a1 < 0.8 * (b0 - a0), `zoomed: ${a1}…${b1}`);
+  const box = await over.boundingBox();
+  const tAt = (x) => a1 + ((x - box.x) / box.width) * (b1 - a1);
+  assert.ok(Math.abs(tAt(box.x + 0.25 * box.width) - (a0 + 0.25 * (b0 - a0))) < 0.02 * (b0 - a0), 'the time under the pointer stays put');
+  for (const other of ['traj-x', 'est-v', 'tau-r']) assert.deepEqual(await spanOf(other), [a1, b1], other);
+  // Drag pans every time plot by the same time, keeping the span's width.
+  await page.mouse.move(box.x + box.width * 0.6, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * 0.4, box.y + box.height / 2, { steps: 5 });
+  await page.mouse.up();
+  const [a2, b2] = await spanOf('err-x');
+  assert.ok(Math.abs((b2 - a2) - (b1 - a1)) < 1e-9 * (b1 - a1), 'same width');
+  assert.ok(Math.abs((a2 - a1) - 0.2 * (b1 - a1)) < 0.03 * (b1 - a1), `panned by a fifth of the span: ${a1} → ${a2}`);
+  assert.deepEqual(await spanOf('tau-u'), [a2, b2]);
+  // Shift+wheel zooms this plot's y axis only.
+  const yBefore = await yOf('err-x');
+  const yOther = await yOf('err-y');
+  await wheelAt(over, 0.5, 0.5, -300, { ctrlKey: true, shiftKey: true });
+  const yAfter = await yOf('err-x');
+  assert.ok(yAfter[1] - yAfter[0] < 0.8 * (yBefore[1] - yBefore[0]), `y zoomed: ${yBefore} → ${yAfter}`);
+  assert.deepEqual(await yOf('err-y'), yOther, 'other plots keep their y');
+  // Shift+drag selects a span to zoom to.
+  await page.keyboard.down('Shift');
+  await page.mouse.move(box.x + box.width * 0.2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * 0.5, box.y + box.height / 2, { steps: 4 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  const [a3, b3] = await spanOf('err-x');
+  assert.ok(Math.abs((b3 - a3) - 0.3 * (b2 - a2)) < 0.03 * (b2 - a2), `selected 30 % of the span: ${a3}…${b3}`);
+  // Double-click: everything back.
+  await over.dblclick();
+  assert.deepEqual(await spanOf('err-x'), [a0, b0]);
+  assert.deepEqual(await spanOf('tau-r'), [a0, b0]);
+  assert.deepEqual(await yOf('err-x'), yFull, 'y fits the data again');
+});
+
+test('the x–y plot zooms and pans with equal aspect and reads out the point under the pointer', async () => {
+  const host = page.locator('[data-chart="traj-xy"]');
+  const over = host.locator('.u-over');
+  await over.scrollIntoViewIfNeeded();
+  const aspect = async () => {
+    const [x0, x1] = (await host.getAttribute('data-x-range')).split(',').map(Number);
+    const [y0, y1] = (await host.getAttribute('data-y-range')).split(',').map(Number);
+    const b = await over.boundingBox();
+    return { mPerPxX: (x1 - x0) / b.width, mPerPxY: (y1 - y0) / b.height, span: x1 - x0, x0, y0 };
+  };
+  const before = await aspect();
+  assert.ok(Math.abs(before.mPerPxX / before.mPerPxY - 1) < 0.01, `equal aspect: ${JSON.stringify(before)}`);
+  await wheelAt(over, 0.7, 0.4, -400, { ctrlKey: true });
+  const zoomed = await aspect();
+  assert.ok(zoomed.span < 0.7 * before.span, 'zoomed in');
+  assert.ok(Math.abs(zoomed.mPerPxX / zoomed.mPerPxY - 1) < 0.01, 'still equal aspect');
+  const box = await over.boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 60, box.y + box.height / 2 + 30, { steps: 4 });
+  await page.mouse.up();
+  const panned = await aspect();
+  assert.ok(Math.abs(panned.span - zoomed.span) < 1e-9 && panned.x0 < zoomed.x0 && panned.y0 > zoomed.y0, 'panned with the pointer');
+  assert.ok(Math.abs(panned.mPerPxX / panned.mPerPxY - 1) < 0.01);
+  await over.dblclick();
+  const back = await aspect();
+  assert.ok(Math.abs(back.span - before.span) < 1e-9 * before.span);
+  // Hover the start point (1.8 m, 0.2 m), where only the loops are: the readout names a loop and its time.
+  const [x0, x1] = (await host.getAttribute('data-x-range')).split(',').map(Number);
+  const [y0, y1] = (await host.getAttribute('data-y-range')).split(',').map(Number);
+  const b = await over.boundingBox();
+  await page.mouse.move(b.x + ((1.8 - x0) / (x1 - x0)) * b.width, b.y + ((y1 - 0.2) / (y1 - y0)) * b.height);
+  await page.waitForFunction(() => /at t = [\d.]+ s: x = [-\d.e]+ m, y = [-\d.e]+ m/.test(document.getElementById('readout-trajectory').textContent));
+  assert.match(await page.textContent('#readout-trajectory'), /(proposed_ftdo|proposed_hgdo|traditional_bsmc) at t = /);
+  await page.mouse.move(0, 0);
+});
+
+test('one cursor time on every plot; the keyboard moves it and the readout gives the values with units', async () => {
   const over = page.locator('[data-chart="err-x"] .u-over');
   await over.scrollIntoViewIfNeeded();
   const box = await over.boundingBox();
   await page.mouse.move(box.x + box.width * 0.3, box.y + box.height / 2);
-  await page.mouse.down();
-  await page.mouse.move(box.x + box.width * 0.45, box.y + box.height / 2, { steps: 4 });
-  await page.mouse.move(box.x + box.width * 0.6, box.y + box.height / 2, { steps: 4 });
-  await page.mouse.up();
-  const [min, max] = (await range('err-x')).split(',').map(Number);
-  assert.ok(min > 20 && max < 70 && max - min > 20, `zoomed to ${min}…${max} s`);
-  for (const other of ['traj-x', 'est-v', 'tau-r']) assert.equal(await range(other), `${min},${max}`, other);
-  await over.dblclick();
-  for (const name of ['err-x', 'tau-r']) {
-    const [a, b] = (await range(name)).split(',').map(Number);
-    assert.ok(a <= 0 && b >= 100, `${name} back to ${a}…${b}`);
-  }
+  // Every time plot's legend shows the same time (uPlot's own legend, values from the samples).
+  const times = await page.$$eval('.host:not([data-chart="traj-xy"]) .u-legend .u-series:first-child .u-value', (els) => els.map((e) => e.textContent));
+  assert.ok(times.length >= 12, `${times.length} legends`);
+  assert.equal(new Set(times).size, 1, `one time: ${times.join(', ')}`);
+  assert.match(times[0], /^[\d.]+ s$/);
+  await page.mouse.move(0, 0);
+  await page.focus('[data-chart="tau-u"]');
+  await page.keyboard.press('Home');
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction(() => /^t = 1 s — /.test(document.getElementById('readout-inputs').textContent));
+  const text = await page.textContent('#readout-inputs');
+  assert.match(text, /control input τ_u: proposed_ftdo -?[\d.e-]+ N, proposed_hgdo -?[\d.e-]+ N, traditional_bsmc -?[\d.e-]+ N/);
+  assert.match(text, /τ_r: .* N·m/);
+  assert.equal(await page.getAttribute('#readout-inputs', 'aria-live'), 'polite');
 });
 
 test('keyboard and screen readers: every control has a name, tabs work with arrow keys', async () => {
@@ -290,8 +393,22 @@ test('keyboard and screen readers: every control has a name, tabs work with arro
       return !named;
     }).map((el) => el.outerHTML.slice(0, 120)));
   assert.deepEqual(unnamed, []);
-  const charts = await page.$$eval('.host[role="img"]', (els) => els.map((e) => e.getAttribute('aria-label')));
-  assert.ok(charts.length >= 13 && charts.every((l) => l && l.length > 20));
+  // Plots: focusable, named with what they show (dash patterns by name), described by the readout.
+  const charts = await page.$$eval('.host[role="application"]', (els) => els.map((e) => ({ label: e.getAttribute('aria-label'), tab: e.tabIndex, by: e.getAttribute('aria-describedby') })));
+  assert.equal(charts.length, 13);
+  for (const c of charts) {
+    assert.equal(c.tab, 0);
+    assert.ok(c.by && /^readout-/.test(c.by));
+  }
+  const errX = charts.find((c) => /x tracking error/.test(c.label)).label;
+  assert.match(errX, /proposed_ftdo solid, proposed_hgdo dashed, traditional_bsmc dotted/);
+  // Every field's name carries its block and DOF.
+  assert.equal(await page.getAttribute('[data-path="loops[0].controller.k2[0]"]', 'aria-label'), 'loop 1 controller k2, surge');
+  assert.equal(await page.getAttribute('[data-path="loops[1].observer.k[2]"]', 'aria-label'), 'loop 2 observer K diagonal, yaw');
+  assert.equal(await page.getAttribute('[data-path="plant.model_error"]', 'aria-label'), 'vehicle model error μ');
+  const vecNames = await page.$$eval('#controls .vec input[type="text"]', (els) => els.map((e) => e.getAttribute('aria-label')));
+  assert.ok(vecNames.length >= 21);
+  for (const n of vecNames) assert.match(n, /^(loop \d (observer|controller)|vehicle|initial state|reference|disturbance) .+, (surge|sway|yaw|x|y|ψ|u|v|r)$/, n);
   await page.focus('#tab-play');
   await page.keyboard.press('ArrowRight');
   assert.equal(await page.getAttribute('#tab-robust', 'aria-selected'), 'true');

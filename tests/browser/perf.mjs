@@ -1,14 +1,29 @@
 #!/usr/bin/env node
-// By hand: `node tests/browser/perf.mjs [--runs N]` (after `make site`). In headless Chromium,
-// measures (1) the time from a parameter change to the last panel redrawn, Case 1's three
-// loops at default settings, and (2) what the page transfers on a cold load: the sum of
-// response bytes, and the same gzip-compressed (what a static host serving gzip would send).
+// By hand: `node tests/browser/perf.mjs [--runs N]` (after `make site`). A benchmark that prints
+// figures, not a test. In headless Chromium, Case 1's three loops at default settings:
+//  1. a committed edit (fill + Enter) until #status has data-state="finished" and a larger
+//     data-run (every panel redrawn) — median and range, as the test driver sees it;
+//  2. while dragging a slider: the interval between visible updates of the plots, and the
+//     time from each input event to the first pixels of its run (the first frame that draws
+//     samples of that run);
+//  3. what the page transfers on a cold load (response bytes, and gzip-compressed).
 import { gzipSync } from 'node:zlib';
-import { cpus } from 'node:os';
+import { cpus, loadavg } from 'node:os';
 import { currentRun, launch, openPage, requirePrerequisites, startSite, waitFinished } from './helpers.mjs';
 
-const argRuns = process.argv.indexOf('--runs');
-const RUNS = argRuns > 0 ? Number(process.argv[argRuns + 1]) : 7;
+const arg = (name, dflt) => {
+  const i = process.argv.indexOf(name);
+  return i > 0 ? Number(process.argv[i + 1]) : dflt;
+};
+const RUNS = arg('--runs', 9);
+const DRAG_MS = arg('--drag-ms', 3000);
+
+const stat = (xs, unit = 'ms') => {
+  const s = [...xs].sort((a, b) => a - b);
+  if (s.length === 0) return 'no samples';
+  const q = (p) => s[Math.min(s.length - 1, Math.floor(p * s.length))];
+  return `median ${q(0.5).toFixed(0)} ${unit} (min ${s[0].toFixed(0)}, max ${s[s.length - 1].toFixed(0)}, 90th percentile ${q(0.9).toFixed(0)}; ${s.length} samples)`;
+};
 
 requirePrerequisites({ cli: false });
 const site = await startSite();
@@ -22,30 +37,26 @@ try {
   await page.goto(site.url);
   await waitFinished(page);
   const firstRunMs = Date.now() - t0;
+  await page.waitForSelector('#claims[data-state="ready"]', { timeout: 60_000 });
   const rows = [];
   for (const r of responses) {
     const body = await r.body().catch(() => Buffer.alloc(0));
-    rows.push({ url: new URL(r.url()).pathname, bytes: body.length, gzip: gzipSync(body, { level: 9 }).length, type: r.headers()['content-type'] ?? '' });
+    rows.push({ url: new URL(r.url()).pathname, bytes: body.length, gzip: gzipSync(body, { level: 9 }).length });
   }
   const total = rows.reduce((a, r) => a + r.bytes, 0);
   const totalGz = rows.reduce((a, r) => a + r.gzip, 0);
+  const workers = await page.evaluate(() => navigator.hardwareConcurrency);
 
-  console.log(`rov-sim playground perf — headless Chromium, ${cpus()[0]?.model ?? 'cpu'} ×${cpus().length}, Node ${process.version}`);
-  console.log('');
-  console.log('page weight, cold load');
-  console.log(`${'file'.padEnd(44)} ${'bytes'.padStart(9)} ${'gzip -9'.padStart(9)}`);
-  for (const r of rows) console.log(`${r.url.slice(-44).padEnd(44)} ${String(r.bytes).padStart(9)} ${String(r.gzip).padStart(9)}`);
-  console.log(`${'total (sum of response bytes)'.padEnd(44)} ${String(total).padStart(9)} ${String(totalGz).padStart(9)}`);
-  console.log(`transferred: ${(total / 1024).toFixed(1)} KiB as served (uncompressed), ${(totalGz / 1024).toFixed(1)} KiB gzip-estimated, ${rows.length} responses`);
-  console.log(`first load to Case 1 drawn: ${firstRunMs} ms`);
+  console.log(`rov-sim playground perf — headless Chromium, ${cpus()[0]?.model ?? 'cpu'} ×${cpus().length} (navigator.hardwareConcurrency ${workers}), Node ${process.version}`);
+  console.log(`load average at start: ${loadavg().map((x) => x.toFixed(2)).join(', ')}`);
   console.log('');
 
-  // ---- parameter change → last panel redrawn
+  // ---- 1. committed edit → every panel redrawn
   const input = page.locator('[data-path="loops[0].controller.k2[0]"]');
   await input.evaluate((el) => {
     for (let d = el.closest('details'); d; d = d.parentElement?.closest('details')) d.open = true;
   });
-  const inPage = [], outside = [], core = [], worker = [];
+  const outside = [], inPage = [], core = [], worker = [];
   for (let k = 0; k < RUNS + 1; k++) {
     const before = await currentRun(page);
     const start = Date.now();
@@ -54,21 +65,80 @@ try {
     await waitFinished(page, before);
     const wall = Date.now() - start;
     const ds = await page.$eval('#status', (s) => ({ ...s.dataset }));
-    if (k === 0) continue; // warm-up (JIT, first chart rebuild)
-    inPage.push(Number(ds.latencyMs));
+    if (k === 0) continue; // warm-up (JIT, first rebuild of the charts)
     outside.push(wall);
+    inPage.push(Number(ds.latencyMs));
     core.push(Number(ds.coreMs));
     worker.push(Number(ds.workerMs));
   }
-  const stat = (xs) => {
-    const s = [...xs].sort((a, b) => a - b);
-    return `median ${s[Math.floor(s.length / 2)].toFixed(0)} ms (min ${s[0].toFixed(0)}, max ${s[s.length - 1].toFixed(0)})`;
-  };
-  console.log(`parameter change → last panel redrawn, Case 1, 3 loops × 100 000 RK4 steps, ${RUNS} runs`);
-  console.log(`  in the page (edit event → frame after the last panel drew): ${stat(inPage)}`);
-  console.log(`  seen by the test driver (fill + Enter → data-state finished): ${stat(outside)}`);
-  console.log(`  of which stepping in the wasm core:                        ${stat(core)}`);
-  console.log(`  of which the worker, config in → channels posted:          ${stat(worker)}`);
+  const runWorkers = await page.getAttribute('#status', 'data-workers');
+  console.log(`committed edit (fill + Enter) → every panel redrawn, Case 1, 3 loops × 100 000 RK4 steps on ${runWorkers} worker(s), ${RUNS} edits`);
+  console.log(`  seen by the test driver (until data-state finished, larger data-run): ${stat(outside)}`);
+  console.log(`  in the page (edit event → frame after the last panel drew):         ${stat(inPage)}`);
+  console.log(`  of which stepping in the wasm core (slowest worker):               ${stat(core)}`);
+  console.log(`  of which a worker, config in → last samples posted (slowest):      ${stat(worker)}`);
+  console.log('');
+
+  // ---- 2. dragging a slider
+  const slider = page.locator('[data-slider="loops[0].controller.k2"]');
+  await slider.evaluate((el) => {
+    for (let d = el.closest('details'); d; d = d.parentElement?.closest('details')) d.open = true;
+  });
+  await page.locator('[data-chart="traj-x"]').scrollIntoViewIfNeeded();
+  await slider.scrollIntoViewIfNeeded();
+  await page.evaluate(() => {
+    const s = document.getElementById('status');
+    window.__log = { frames: [], runs: [] };
+    new MutationObserver((ms) => {
+      const now = performance.now();
+      for (const m of ms) {
+        if (m.attributeName === 'data-frames') window.__log.frames.push({ t: now, gen: Number(s.dataset.frameGen), samples: Number(s.dataset.frameSamples) });
+        if (m.attributeName === 'data-run-gen') window.__log.runs.push({ gen: Number(s.dataset.runGen), askedAt: Number(s.dataset.askedAt) });
+      }
+    }).observe(s, { attributes: true, attributeFilter: ['data-frames', 'data-run-gen'] });
+  });
+  const box = await slider.boundingBox();
+  const y = box.y + box.height / 2;
+  await page.mouse.move(box.x + box.width * 0.4, y);
+  const before = await currentRun(page);
+  await page.mouse.down();
+  const dragStart = await page.evaluate(() => performance.now());
+  const t1 = Date.now();
+  let k = 0;
+  while (Date.now() - t1 < DRAG_MS) {
+    // Back and forth over 40–70 % of the slider, a step every ~16 ms (a hand moving steadily).
+    const f = 0.4 + 0.3 * Math.abs(((k++ * 0.01) % 2) - 1);
+    await page.mouse.move(box.x + box.width * f, y);
+    await page.waitForTimeout(16);
+  }
+  const dragEnd = await page.evaluate(() => performance.now());
+  await page.mouse.up();
+  await waitFinished(page, before);
+  const log = await page.evaluate(() => window.__log);
+  const during = log.frames.filter((f) => f.t >= dragStart && f.t <= dragEnd);
+  const gaps = during.slice(1).map((f, i) => f.t - during[i].t);
+  if (during.length) gaps.unshift(during[0].t - dragStart, dragEnd - during[during.length - 1].t);
+  const runs = log.runs.filter((r) => r.askedAt >= dragStart && r.askedAt <= dragEnd);
+  const firsts = [];
+  let never = 0;
+  for (const r of runs) {
+    const f = log.frames.find((x) => x.gen === r.gen && x.samples > 0);
+    if (f) firsts.push(f.t - r.askedAt);
+    else never++;
+  }
+  console.log(`dragging the k2 slider of loop 1 for ${(DRAG_MS / 1000).toFixed(1)} s (${k} pointer moves, ${runs.length} runs started, each cancelling the one before)`);
+  console.log(`  interval between visible updates of the plots: ${stat(gaps)}`);
+  console.log(`  input event → first pixels of its run:          ${stat(firsts)}${never ? `; ${never} run(s) superseded before their first frame` : ''}`);
+  console.log(`  frames drawn during the drag: ${during.length}`);
+  console.log('');
+
+  console.log('page weight, cold load');
+  console.log(`${'file'.padEnd(44)} ${'bytes'.padStart(9)} ${'gzip -9'.padStart(9)}`);
+  for (const r of rows) console.log(`${r.url.slice(-44).padEnd(44)} ${String(r.bytes).padStart(9)} ${String(r.gzip).padStart(9)}`);
+  console.log(`${'total (sum of response bytes)'.padEnd(44)} ${String(total).padStart(9)} ${String(totalGz).padStart(9)}`);
+  console.log(`transferred: ${(total / 1024).toFixed(1)} KiB as served (uncompressed), ${(totalGz / 1024).toFixed(1)} KiB gzip-estimated, ${rows.length} responses`);
+  console.log(`first load to Case 1 drawn: ${firstRunMs} ms`);
+  console.log(`load average at the end: ${loadavg().map((x) => x.toFixed(2)).join(', ')}`);
   if (page.problems.length) {
     console.error('page problems:', page.problems);
     process.exitCode = 1;

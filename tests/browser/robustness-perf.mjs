@@ -3,13 +3,14 @@
 // Robustness view's DEFAULT map in headless Chromium — μ 0…1 × a 0…4 on 21 × 21 points, the
 // paper's three loops, base = Case 1 at its defaults (100 s runs) — and prints the page's wall
 // time, its worker count and throughput, the main thread's longest frame gap meanwhile, and
-// what the map shows per loop. Saves docs/screenshots/robustness.png. With --native, also runs
+// what the map shows per loop. Saves docs/screenshots/robustness.png with ROV_SCREENSHOTS=1
+// (`make screenshots`). With --native, also runs
 // `rov-sim sweep --spec docs/default-map.json` and checks the page's CSV equals it byte for byte.
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
 import { cpus, tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { NATIVE, ROOT, SHOTS, downloadOf, launch, openPage, requirePrerequisites, startSite, waitFinished } from './helpers.mjs';
+import { NATIVE, ROOT, SAVE_SCREENSHOTS, SHOTS, downloadOf, launch, openPage, requirePrerequisites, startSite, waitFinished } from './helpers.mjs';
 
 const native = process.argv.includes('--native');
 requirePrerequisites({ cli: native });
@@ -72,8 +73,10 @@ try {
   const from = await page.locator('#map-summary').boundingBox();
   const to = await page.locator('#maps').boundingBox();
   const y0 = from.y + (await page.evaluate(() => window.scrollY)) - 6;
-  await page.screenshot({ path: shot, fullPage: true, clip: { x: 0, y: y0, width: 1400, height: to.y + to.height - from.y + 14 } });
-  console.log(`screenshot: ${shot}`);
+  if (SAVE_SCREENSHOTS) {
+    await page.screenshot({ path: shot, fullPage: true, clip: { x: 0, y: y0, width: 1400, height: to.y + to.height - from.y + 14 } });
+    console.log(`screenshot: ${shot}`);
+  }
 
   if (native) {
     const csv = (await downloadOf(page, '#map-csv')).bytes.toString('utf8');

@@ -1,19 +1,18 @@
 // Links, embedding and layout: a copied link reproduces the numbers; malformed and hostile
 // links show a message and fall back to the preset; embed mode shows only the asked panels;
-// the layout holds at 360 px. Saves the README's screenshots.
+// the layout holds at 360 px. Saves the README's screenshots when asked (ROV_SCREENSHOTS=1,
+// `make screenshots`).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import {
-  DIST, PALETTE, SHOTS, canvasInk, currentRun, launch, openPage, requirePrerequisites, shownMetrics, startSite, waitFinished,
+  DIST, PALETTE, canvasInk, currentRun, launch, openPage, requirePrerequisites, screenshot, shownMetrics, startSite, waitFinished,
 } from './helpers.mjs';
 
 let site, browser, preset1;
 
 before(async () => {
   requirePrerequisites({ cli: false });
-  mkdirSync(SHOTS, { recursive: true });
   site = await startSite();
   browser = await launch();
   await browser.context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: site.url.replace(/\/$/, '') });
@@ -116,7 +115,7 @@ test('embed mode shows only the asked panels, without the controls, sized to its
   const size = await page.evaluate(() => ({ w: document.documentElement.scrollWidth, h: document.documentElement.scrollHeight }));
   assert.ok(size.w <= 800 && size.h <= 530, `embed overflows its frame: ${JSON.stringify(size)}`);
   assert.match(await page.getAttribute('#open-full', 'href'), /#p=case1$/);
-  await page.screenshot({ path: join(SHOTS, 'embed.png') });
+  await screenshot(page, 'embed.png');
   // Inside a real iframe too (as on a course page).
   const host = await openPage(browser.context, null, { viewport: { width: 900, height: 700 } });
   await host.setContent(`<!doctype html><title>course page</title><p>Fig. 4d, live:</p><iframe src="${site.url}#p=case1&embed=inputs" width="640" height="420" title="rov-sim"></iframe>`);
@@ -153,13 +152,13 @@ test('the layout works at 360 px wide; screenshots of the main view and mobile',
   const ink = await canvasInk(page, '.host canvas', PALETTE);
   assert.equal(ink.length, 13);
   for (const c of ink) assert.ok(c.width <= 360 * 2 + 2, `${c.name} is ${c.width} px wide`);
-  await page.screenshot({ path: join(SHOTS, 'mobile-360.png') });
+  await screenshot(page, 'mobile-360.png');
   assert.deepEqual(page.problems, []);
   await page.close();
 
   const main = await openPage(browser.context, site.url, { viewport: { width: 1400, height: 1000 } });
   await waitFinished(main);
-  await main.screenshot({ path: join(SHOTS, 'main.png') });
+  await screenshot(main, 'main.png');
   const wide = await main.evaluate(() => document.documentElement.scrollWidth);
   assert.ok(wide <= 1400);
   await main.close();

@@ -2,15 +2,20 @@
 // → the Playground; the state → the link; which view, which embed.
 import './style.css';
 import type { Scenario } from '../pkg/rov_sim.js';
+// The boot check (public/boot-check.js) looks for this: the module started.
+document.documentElement.dataset.app = 'started';
 import { Runner } from './core/runner';
 import { markEmbed, panelElements } from './embed/layout';
-import { PRESET_LABELS } from './playground/controls/form';
+import { PRESET_LABELS } from './shared/describe';
+import { fillAbout } from './about/about';
 import { Playground, presetState } from './playground/playground';
+import { Tour } from './playground/tour';
 import { ShareBox } from './playground/share-box';
 import { compactMap, DEFAULT_MAP, parseMap, type MapSettings } from './robustness/map-settings';
 import { Robustness, type Base } from './robustness/robustness';
 import { hideAlert, sentence, showAlert } from './shared/alert';
-import { byId, h } from './shared/dom';
+import { hideBanner, showBanner } from './shared/banner';
+import { byId } from './shared/dom';
 import { clone } from './shared/paths';
 import { applyPatch, decodeLink, diff, encodeLink, type Panel, type View } from './shared/share';
 import { Tabs, type TabName } from './shared/tabs';
@@ -85,9 +90,20 @@ const shareBox = new ShareBox((panels) => {
   const url = new URL(location.href);
   url.hash = linkHash(panels);
   return url.href;
-}, () => `rov-sim: ${PRESET_LABELS[play!.state.preset] ?? play!.state.preset}`);
+}, () => `rov-sim: ${play!.title()}`);
+
+// Links are rewritten at once for committed edits and at most every LINK_MS while a slider
+// moves (browsers refuse more than ~100 history updates per 10 s).
+const LINK_MS = 250;
+let linkTimer = 0;
+function linkChanged(now: boolean): void {
+  clearTimeout(linkTimer);
+  if (now) writeHash();
+  else linkTimer = window.setTimeout(writeHash, LINK_MS);
+}
 
 function writeHash(): void {
+  clearTimeout(linkTimer);
   const hash = linkHash();
   writtenHash = hash;
   if (location.hash !== hash) history.replaceState(null, '', hash);
@@ -119,8 +135,8 @@ function baseInfo(): Base {
 function boot(first: { state: ReturnType<typeof presetState>; fromLink: boolean }): void {
   markEmbed(embed);
   play = new Playground(runner, presets, panelElements(embed), embed !== null, {
-    changed: () => {
-      writeHash();
+    changed: (now) => {
+      linkChanged(now);
       robust?.baseChanged();
     },
     coreVersion: () => coreVersion,
@@ -140,6 +156,14 @@ function boot(first: { state: ReturnType<typeof presetState>; fromLink: boolean 
     tabs.select(view);
   }
   play.load(first.state, first.fromLink);
+  if (!embed) {
+    const tour = new Tour();
+    tour.maybeStart();
+    byId('tour-restart').addEventListener('click', () => {
+      tabs.select('play');
+      tour.show(0, true);
+    });
+  } else byId('embed-h1').textContent = `rov-sim: ${play.title()}`;
 }
 
 function reloadFromHash(): void {
@@ -157,25 +181,35 @@ function reloadFromHash(): void {
   play!.load(next.state, next.fromLink);
 }
 
+// Failures of the core or a worker are said at the top, with what to do (issue: within 5 s).
+const CORE_FAILED = 'The simulation core could not start';
+const STARTING_MS = 4000;
+const starting = window.setTimeout(() => showBanner('info', 'The WebAssembly core has not started yet',
+  `after ${STARTING_MS / 1000} s. A slow connection or a busy machine can take longer; if nothing changes, reload the page.`), STARTING_MS);
+
+function coreFailed(message: string): void {
+  showBanner('error', CORE_FAILED, `${message[0].toUpperCase()}${message.slice(1)}. Reload the page; if it keeps failing, the WebAssembly file (assets/*.wasm) or the worker scripts are being blocked — by a network filter, a browser extension, or a server that does not send .wasm files as application/wasm. The page needs http(s), not file://.`);
+  const status = byId('status');
+  status.dataset.state = 'error';
+  byId('status-text').textContent = `Error: ${message}`;
+}
+
 const runner = new Runner({
   ready(version, all) {
+    clearTimeout(starting);
+    hideBanner('info');
     presets = all;
     coreVersion = version;
-    byId('about-version').textContent = `Core version ${version}.`;
+    fillAbout(version);
     boot(loadFromHash());
   },
   validated: (msg) => play?.validated(msg),
-  progress: (msg) => play?.progressed(msg),
+  chunk: (run, index) => play?.chunk(run, index),
   result: (msg) => play?.result(msg),
   claims: () => play?.showClaims(),
   error: (message, forRun) => {
-    if (play) play.failed(message, forRun);
-    else {
-      // Before the core is ready (it could not start): said where the claims would be.
-      const root = byId('claims');
-      root.dataset.state = 'error';
-      root.append(h('p', { class: 'error' }, message));
-    }
+    if (forRun && play) play.failed(message);
+    else coreFailed(message);
   },
 });
 

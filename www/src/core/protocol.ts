@@ -1,34 +1,58 @@
-// Messages between the page and the simulation worker. Channels travel as transferred
-// Float64Arrays (copies made by the wasm API), so a finished run costs no structured clone.
+// Messages between the page and the simulation workers. A run is split by loop over a pool of
+// workers (loops are independent: a loop run alone gives the same bits as in the whole
+// scenario); each worker streams its loops' new samples as transferred Float64Arrays (one per
+// loop per chunk, every channel in it: the core's `channelsSince`), so a run costs no
+// structured clone and the plots fill while the loops advance.
 import type {
-  ClaimsReport, Compensation, LoopMetrics, Report, Scenario, StabilityConditions,
+  ClaimsReport, Compensation, LoopMetrics, Report, Scenario, StabilityConditions, Status,
 } from '../../pkg/rov_sim.js';
 
 /** Eq 26 for one loop: the core's answer, its error for malformed gains, or null (no proposed controller). */
 export type StabilityEntry = StabilityConditions | { error: string } | null;
 
 export type ToWorker =
-  | { type: 'run'; gen: number; config: Scenario }
+  /** The compiled wasm core (first message): the worker instantiates it. */
+  | { type: 'core'; module: WebAssembly.Module }
+  /**
+   * Run loops `loops` (indices into `config.loops`) of `config`. Every worker validates the
+   * whole config first (a config is valid or not as a whole); the one with `report` posts the
+   * report. A newer `run` or `cancel` stops the run in flight at its next chunk.
+   */
+  | { type: 'run'; gen: number; config: Scenario; loops: number[]; report: boolean }
+  | { type: 'cancel'; gen: number }
   | { type: 'claims'; case: 1 | 2; reading: Compensation };
 
-export interface LoopData {
+/** One loop's samples `start .. start + count` of every channel (channel-major in `data`). */
+export interface Chunk {
+  type: 'chunk';
+  gen: number;
+  /** Index of the loop in the run's config. */
+  index: number;
   id: string;
-  /** Channel names in CSV column order (the core's `channelNames`). */
-  names: string[];
-  units: string[];
-  channels: Float64Array[];
+  /** Channel names in CSV column order (the core's `channelNames`); on the first chunk. */
+  names?: string[];
+  units?: string[];
+  /** Samples the loop records in a full run (the recorder's capacity). */
+  total: number;
+  start: number;
+  count: number;
+  data: Float64Array;
+  /** Simulated time reached by this worker (s). */
+  t: number;
 }
 
-export interface RunResult {
-  type: 'result';
+/** A worker's loops have finished (or diverged): their metrics, in its loops' order. */
+export interface GroupDone {
+  type: 'done';
   gen: number;
-  /** The validated config with defaults filled in (the core's `scenario()`). */
-  scenario: Scenario;
+  loops: number[];
   metrics: LoopMetrics[];
-  loops: LoopData[];
+  status: Status[];
+  /** The worker's validated config (defaults filled in), with only its loops. */
+  scenario: Scenario;
   /** Time spent inside the core's `step` (ms). */
   elapsedMs: number;
-  /** Wall time in the worker from receiving the config to posting this (ms). */
+  /** Wall time in the worker from receiving the run to posting this (ms). */
   wallMs: number;
 }
 
@@ -41,10 +65,34 @@ export type FromWorker =
       /** Eq 26 per loop, in config order; null where the loop has no proposed controller. */
       stability: StabilityEntry[];
     }
-  | { type: 'progress'; gen: number; t: number; tEnd: number; stepsDone: number; totalSteps: number }
-  | RunResult
+  | Chunk
+  | GroupDone
   | { type: 'cancelled'; gen: number }
   | { type: 'claims'; key: string; report: ClaimsReport }
   | { type: 'error'; gen: number | null; message: string };
+
+export interface LoopData {
+  id: string;
+  /** Channel names in CSV column order (the core's `channelNames`). */
+  names: string[];
+  units: string[];
+  /** Full-length buffers; samples `0 .. length` are filled. */
+  channels: Float64Array[];
+  length: number;
+  total: number;
+}
+
+export interface RunResult {
+  gen: number;
+  /** The validated config with defaults filled in (the core's `scenario()`), loops in order. */
+  scenario: Scenario;
+  metrics: LoopMetrics[];
+  loops: LoopData[];
+  /** Time spent inside the core's `step`, the longest of the workers (ms). */
+  elapsedMs: number;
+  /** Wall time of the slowest worker, run received → last loop posted (ms). */
+  wallMs: number;
+  workers: number;
+}
 
 export const claimsKey = (c: 1 | 2, reading: Compensation): string => `${c}:${reading}`;

@@ -1,38 +1,90 @@
-// The page's side of the worker: numbers each run request, drops answers to superseded ones,
-// and caches the claims per case + reading (they depend on nothing else).
-import type { ClaimsReport, Compensation, Scenario } from '../../pkg/rov_sim.js';
-import { claimsKey, type FromWorker, type RunResult, type ToWorker } from './protocol';
+// The page's side of the simulation workers: a pool of one worker per core (at most one per
+// loop of the run). Each run gets a number; its loops are split over the workers so that
+// their step costs balance, the chunks they stream are assembled into full-length channel
+// buffers per loop (`LiveRun`), and answers to superseded runs are dropped. A newer run (or
+// `cancel`) stops every worker's older work at its next chunk. The claims (both paper cases,
+// ~0.5 s in one call) run in a worker of their own, cached per case + reading.
+import type { ClaimsReport, Compensation, LoopConfig, Scenario } from '../../pkg/rov_sim.js';
+import { claimsKey, type Chunk, type FromWorker, type GroupDone, type LoopData, type RunResult, type ToWorker } from './protocol';
+import { LiveRun } from './live-run';
+import { spawnSimWorker } from './spawn';
+import { coreModule } from './wasm-module';
+
+export { LiveRun };
 
 export interface RunnerEvents {
   ready(version: string, presets: Record<string, Scenario>): void;
   validated(msg: FromWorker & { type: 'validated' }): void;
-  progress(msg: FromWorker & { type: 'progress' }): void;
+  /** New samples of loop `index` of the run in flight. */
+  chunk(run: LiveRun, index: number): void;
   result(msg: RunResult): void;
   claims(key: string, report: ClaimsReport): void;
+  /** `forRun`: the run in flight failed; otherwise the core or a worker could not start. */
   error(message: string, forRun: boolean): void;
 }
 
+/** Workers for runs: one per core, at most `MAX_WORKERS` (a run has at most 8 loops). */
+const MAX_WORKERS = 8;
+export const coresAvailable = (): number => Math.max(1, Math.min(MAX_WORKERS, Math.floor(navigator.hardwareConcurrency || 1)));
+
+/** Relative cost of a loop's RK4 step (benchmarks: the FTDO loop takes about twice the others). */
+const cost = (l: LoopConfig): number => (l?.observer?.type === 'ftdo' ? 2 : 1);
+
+/** Splits loop indices into at most `n` groups of similar total cost (longest first). */
+export function partition(loops: LoopConfig[], n: number): number[][] {
+  const k = Math.max(1, Math.min(n, loops.length));
+  const groups: { cost: number; loops: number[] }[] = Array.from({ length: k }, () => ({ cost: 0, loops: [] }));
+  const order = loops.map((l, i) => ({ i, c: cost(l) })).sort((a, b) => b.c - a.c || a.i - b.i);
+  for (const { i, c } of order) {
+    const g = groups.reduce((best, x) => (x.cost < best.cost ? x : best), groups[0]);
+    g.cost += c;
+    g.loops.push(i);
+  }
+  return groups.map((g) => g.loops.sort((a, b) => a - b));
+}
+
 export class Runner {
-  private worker: Worker;
+  private workers: Worker[] = [];
+  private claimsWorker: Worker | null = null;
   private gen = 0;
+  private live: LiveRun | null = null;
+  private booted = false;
   private claimsCache = new Map<string, ClaimsReport>();
   private claimsAsked = new Set<string>();
 
   constructor(private on: RunnerEvents) {
-    this.worker = new Worker(new URL('./sim-worker.ts', import.meta.url), { type: 'module', name: 'rov-sim core' });
-    this.worker.onmessage = (e: MessageEvent<FromWorker>) => this.receive(e.data);
-    this.worker.onerror = (e) => this.on.error(`the simulation worker failed: ${e.message || 'unknown error'}`, true);
+    this.grow(Math.min(3, coresAvailable()));
   }
 
   get current(): number {
     return this.gen;
   }
 
-  /** Starts a run; the one in flight (if any) stops at its next chunk. Returns its number. */
+  /** Starts a run of `config`; work in flight stops at its next chunk. Returns its number. */
   run(config: Scenario): number {
     this.gen += 1;
-    this.post({ type: 'run', gen: this.gen, config });
+    const loops = Array.isArray(config?.loops) ? config.loops : [];
+    this.grow(Math.min(coresAvailable(), Math.max(1, loops.length)));
+    const groups = partition(loops, this.workers.length);
+    this.live = new LiveRun(this.gen, loops.length, groups.filter((g) => g.length > 0).length, config.integrator?.t_end ?? 0);
+    this.workers.forEach((w, k) => {
+      const g = groups[k];
+      if (g || k === 0) this.post(w, { type: 'run', gen: this.gen, config, loops: g ?? [], report: k === 0 });
+      else this.post(w, { type: 'cancel', gen: this.gen });
+    });
     return this.gen;
+  }
+
+  /** Stops the run in flight; nothing more of it is reported. */
+  cancel(): void {
+    this.gen += 1;
+    this.live = null;
+    for (const w of this.workers) this.post(w, { type: 'cancel', gen: this.gen });
+  }
+
+  /** The run in flight (null when none, or after it finished). */
+  get inFlight(): LiveRun | null {
+    return this.live;
   }
 
   claims(c: 1 | 2, reading: Compensation): ClaimsReport | null {
@@ -41,28 +93,59 @@ export class Runner {
     if (hit) return hit;
     if (!this.claimsAsked.has(key)) {
       this.claimsAsked.add(key);
-      this.post({ type: 'claims', case: c, reading });
+      this.claimsWorker ??= this.spawn('rov-sim claims', false);
+      this.post(this.claimsWorker, { type: 'claims', case: c, reading });
     }
     return null;
   }
 
-  private post(m: ToWorker): void {
-    this.worker.postMessage(m);
+  private grow(n: number): void {
+    while (this.workers.length < n) this.workers.push(this.spawn(`rov-sim core ${this.workers.length + 1}`, true));
   }
 
-  private receive(m: FromWorker): void {
+  private spawn(name: string, forRuns: boolean): Worker {
+    const w = spawnSimWorker(name);
+    coreModule().then(
+      (module) => this.post(w, { type: 'core', module }),
+      (e: unknown) => this.failOnce(e instanceof Error ? e.message : String(e)),
+    );
+    w.onmessage = (e: MessageEvent<FromWorker>) => this.receive(e.data, forRuns);
+    w.onerror = (e) => {
+      e.preventDefault();
+      this.failOnce(`the simulation worker could not start (${e.message || 'its script did not load'})`);
+    };
+    return w;
+  }
+
+  private failed = false;
+  /** The core cannot start (said once, however many workers hit it). */
+  private failOnce(message: string): void {
+    if (this.failed) return;
+    this.failed = true;
+    this.on.error(message, false);
+  }
+
+  private post(w: Worker, m: ToWorker): void {
+    w.postMessage(m);
+  }
+
+  private receive(m: FromWorker, forRuns: boolean): void {
     switch (m.type) {
       case 'ready':
-        this.on.ready(m.version, m.presets);
+        // The first run worker's presets start the page; the others just join.
+        if (forRuns && !this.booted) {
+          this.booted = true;
+          this.on.ready(m.version, m.presets);
+        }
         break;
       case 'validated':
         if (m.gen === this.gen) this.on.validated(m);
         break;
-      case 'progress':
-        if (m.gen === this.gen) this.on.progress(m);
+      case 'chunk':
+        this.chunk(m);
         break;
-      case 'result':
-        if (m.gen === this.gen) this.on.result(m);
+      case 'done':
+        this.done(m);
         break;
       case 'cancelled':
         break;
@@ -71,8 +154,34 @@ export class Runner {
         this.on.claims(m.key, m.report);
         break;
       case 'error':
-        if (m.gen === null || m.gen === this.gen) this.on.error(m.message, m.gen !== null);
+        if (m.gen === null) {
+          if (/could not start/.test(m.message)) this.failOnce(m.message);
+          else this.on.error(m.message, false);
+        }
+        else if (m.gen === this.gen) {
+          this.cancel();
+          this.on.error(m.message, true);
+        }
         break;
     }
   }
+
+  private chunk(m: Chunk): void {
+    const live = this.live;
+    if (!live || m.gen !== live.gen) return;
+    live.add(m);
+    this.on.chunk(live, m.index);
+  }
+
+  private done(m: GroupDone): void {
+    const live = this.live;
+    if (!live || m.gen !== live.gen) return;
+    const result = live.groupDone(m);
+    if (result) {
+      this.live = null;
+      this.on.result(result);
+    }
+  }
 }
+
+export type { LoopData, RunResult };

@@ -1,14 +1,21 @@
-// The simulation worker: owns the only wasm instance, so the page never blocks on the core.
-// Runs are stepped in chunks; between chunks the worker yields to its event loop, where a newer
-// `run` bumps `latest` and the run in flight stops at its next chunk boundary.
-import init, {
+// A simulation worker: its own wasm instance; runs the loops of a config it is given, in
+// chunks, and streams each chunk's new samples (the core's `channelsSince`, transferred).
+// Between chunks it yields to its event loop, where a newer `run` or `cancel` bumps `latest`
+// and the run in flight stops at once. A pool of these runs one config (core/runner.ts).
+import {
   Simulation, channelUnit, checkClaims, preset, presets, stabilityConditions, validate, version,
 } from '../../pkg/rov_sim.js';
 import type { CfBsmcGains, ClaimsReport, Scenario } from '../../pkg/rov_sim.js';
-import { claimsKey, type FromWorker, type LoopData, type StabilityEntry, type ToWorker } from './protocol';
+import { claimsKey, type FromWorker, type StabilityEntry, type ToWorker } from './protocol';
+import { startCore } from './wasm-init';
 
-// Steps per chunk: ~10 ms for Case 1's three loops, so a cancel lands within a frame or so.
-const CHUNK = 5000;
+// Chunks aim at this many ms of stepping: short enough that a newer edit cancels within a
+// frame and that the first samples reach the page within a few ms, long enough that posting
+// costs little. The first chunk of a run is short (first pixels).
+const CHUNK_MS = 6;
+const FIRST_STEPS = 400;
+const MIN_STEPS = 200;
+const MAX_STEPS = 40_000;
 
 // Worker globals typed narrowly: the project compiles against the DOM lib only.
 const scope = self as unknown as {
@@ -17,8 +24,9 @@ const scope = self as unknown as {
 };
 const post = (m: FromWorker, transfer: Transferable[] = []): void => scope.postMessage(m, transfer);
 
-let latest = 0; // generation of the newest run asked for
+let latest = 0; // generation of the newest run (or cancel) asked for
 let busy = false; // a run is stepping
+let stepsPerChunk = 2000; // adapted to CHUNK_MS as runs go
 const claimsQueue: { case: 1 | 2; reading: 'literal' | 'active' }[] = [];
 const claimsCache = new Map<string, ClaimsReport>();
 
@@ -50,7 +58,10 @@ function stabilityOf(config: Scenario): StabilityEntry[] {
   });
 }
 
-async function run(gen: number, config: Scenario): Promise<void> {
+interface Job { gen: number; config: Scenario; loops: number[]; report: boolean }
+
+async function run(job: Job): Promise<void> {
+  const { gen, config } = job;
   const started = performance.now();
   let report;
   try {
@@ -58,41 +69,56 @@ async function run(gen: number, config: Scenario): Promise<void> {
   } catch (e) {
     report = { errors: [{ path: '', message: message(e) }], warnings: [] };
   }
-  post({ type: 'validated', gen, report, stability: stabilityOf(config) });
-  if (report.errors.length > 0) return;
+  if (job.report) post({ type: 'validated', gen, report, stability: stabilityOf(config) });
+  if (report.errors.length > 0 || job.loops.length === 0) return;
 
   let sim: Simulation;
   try {
-    sim = new Simulation(config);
+    sim = new Simulation({ ...config, loops: job.loops.map((i) => config.loops[i]) });
   } catch (e) {
     post({ type: 'error', gen, message: message(e) });
     return;
   }
   try {
-    while (sim.step(CHUNK).state === 'running') {
-      post({ type: 'progress', gen, t: sim.time, tEnd: config.integrator.t_end, stepsDone: sim.stepsDone, totalSteps: sim.totalSteps });
+    const ids = sim.loopIds();
+    const sent = ids.map(() => 0);
+    const scenario = sim.scenario();
+    const every = Math.max(1, scenario.recorder?.every ?? 1);
+    const n = sim.totalSteps;
+    const total = Math.floor(n / every) + 1 + (n % every !== 0 ? 1 : 0);
+    const names = ids.map((id) => sim.channelNames(id));
+    const stream = (): void => {
+      ids.forEach((id, k) => {
+        const len = sim.recordedLength(id);
+        if (len === sent[k]) return;
+        const data = sim.channelsSince(id, sent[k]);
+        const first = sent[k] === 0;
+        post({
+          type: 'chunk', gen, index: job.loops[k], id, total, start: sent[k], count: len - sent[k], data, t: sim.time,
+          ...(first ? { names: names[k], units: names[k].map((c) => channelUnit(c)) } : {}),
+        }, [data.buffer]);
+        sent[k] = len;
+      });
+    };
+    let steps = FIRST_STEPS;
+    for (;;) {
+      const t0 = performance.now();
+      const state = sim.step(steps).state;
+      const ms = performance.now() - t0;
+      stream();
+      if (state !== 'running') break;
+      stepsPerChunk = Math.round(Math.min(MAX_STEPS, Math.max(MIN_STEPS, (steps * CHUNK_MS) / Math.max(0.05, ms))));
+      steps = stepsPerChunk;
       await yieldToEvents();
       if (gen !== latest) {
         post({ type: 'cancelled', gen });
         return;
       }
     }
-    if (gen !== latest) {
-      post({ type: 'cancelled', gen });
-      return;
-    }
-    const loops: LoopData[] = [];
-    const transfer: Transferable[] = [];
-    for (const id of sim.loopIds()) {
-      const names = sim.channelNames(id);
-      const channels = names.map((n) => sim.channel(id, n));
-      for (const c of channels) transfer.push(c.buffer);
-      loops.push({ id, names, units: names.map((n) => channelUnit(n)), channels });
-    }
     post({
-      type: 'result', gen, scenario: sim.scenario(), metrics: sim.metrics(), loops,
+      type: 'done', gen, loops: job.loops, metrics: sim.metrics(), status: sim.loopStatus(), scenario,
       elapsedMs: sim.elapsedMs, wallMs: performance.now() - started,
-    }, transfer);
+    });
   } catch (e) {
     post({ type: 'error', gen, message: message(e) });
   } finally {
@@ -118,7 +144,7 @@ function drainClaims(): void {
   }
 }
 
-let pending: { gen: number; config: Scenario } | null = null;
+let pending: Job | null = null;
 
 async function pump(): Promise<void> {
   if (busy) return;
@@ -126,31 +152,43 @@ async function pump(): Promise<void> {
   while (pending) {
     const job = pending;
     pending = null;
-    await run(job.gen, job.config);
+    await run(job);
   }
   busy = false;
   drainClaims();
 }
 
+let gotCore: (m: WebAssembly.Module) => void = () => undefined;
+const core = new Promise<WebAssembly.Module>((r) => (gotCore = r));
+
 async function boot(): Promise<void> {
-  await init();
+  await startCore(await core);
   const all: Record<string, Scenario> = {};
   for (const name of presets()) all[name] = preset(name);
   post({ type: 'ready', version: version(), presets: all });
 }
 
-const booted = boot().catch((e) => post({ type: 'error', gen: null, message: `could not start the wasm core: ${message(e)}` }));
+const booted = boot().catch((e) => {
+  post({ type: 'error', gen: null, message: `could not start the WebAssembly core: ${message(e)}` });
+  throw e;
+});
 
 scope.onmessage = (e) => {
   const msg = e.data;
+  if (msg.type === 'core') {
+    gotCore(msg.module);
+    return;
+  }
+  // Cancellation is immediate (even while booting); the work waits for the core.
+  if (msg.type === 'run' || msg.type === 'cancel') latest = Math.max(latest, msg.gen);
   void booted.then(() => {
     if (msg.type === 'run') {
-      latest = Math.max(latest, msg.gen);
-      pending = { gen: msg.gen, config: msg.config };
+      if (msg.gen < latest) return; // superseded before it started
+      pending = { gen: msg.gen, config: msg.config, loops: msg.loops, report: msg.report };
       void pump();
     } else if (msg.type === 'claims') {
       claimsQueue.push({ case: msg.case, reading: msg.reading });
       if (!busy) drainClaims();
     }
-  });
+  }, () => undefined);
 };

@@ -6,7 +6,18 @@
 import type { Scenario, SweepRow, SweepSpec } from '../../pkg/rov_sim.js';
 import type { FromSweepWorker, SweepInfo, ToSweepWorker } from './sweep-protocol';
 
-const spawn = (name: string): Worker => new Worker(new URL('./sweep-worker.ts', import.meta.url), { type: 'module', name });
+import { spawnSweepWorker } from './spawn';
+import { coreModule } from './wasm-module';
+
+/** A sweep worker, given the compiled core as its first message. */
+function spawn(name: string, failed: (message: string) => void): Worker {
+  const w = spawnSweepWorker(name);
+  coreModule().then(
+    (module) => w.postMessage({ type: 'core', module } satisfies ToSweepWorker),
+    (e: unknown) => failed(e instanceof Error ? e.message : String(e)),
+  );
+  return w;
+}
 
 export interface PointDone { index: number; rows: SweepRow[]; csv: string; ms: number }
 
@@ -29,7 +40,7 @@ export class SweepPool {
 
   constructor(spec: SweepSpec, n: number, private on: PoolEvents) {
     for (let k = 0; k < n; k++) {
-      const w = spawn(`rov-sim sweep ${k + 1}`);
+      const w = spawn(`rov-sim sweep ${k + 1}`, (m) => this.fail(m));
       w.onmessage = (e: MessageEvent<FromSweepWorker>) => this.receive(w, e.data);
       w.onerror = (e) => this.fail(`a sweep worker failed: ${e.message || 'unknown error'}`);
       const m: ToSweepWorker = { type: 'init', spec };
@@ -104,7 +115,7 @@ export class Planner {
   constructor(private onCrash: (message: string) => void) {}
 
   private spawn(): Worker {
-    const w = spawn('rov-sim sweep planner');
+    const w = spawn('rov-sim sweep planner', (m) => this.onCrash(m));
     this.worker = w;
     w.onmessage = (e: MessageEvent<FromSweepWorker>) => {
       const m = e.data;

@@ -12,6 +12,8 @@ export interface SweepInfo {
 }
 
 export type ToSweepWorker =
+  /** The compiled wasm core (first message). */
+  | { type: 'core'; module: WebAssembly.Module }
   /** Pool: construct the `Sweep` (each worker its own), then wait for `run`. */
   | { type: 'init'; spec: SweepSpec }
   | { type: 'run'; index: number }

@@ -2,9 +2,10 @@
 // other worker of the pool, so any worker can run any point and the results are bit-identical.
 // Each `run` is one grid point, run to the end in one call (~0.2 s for three loops of 100 s);
 // the pool is cancelled by terminating it, so no chunking is needed here.
-import init, { Sweep } from '../../pkg/rov_sim.js';
+import { Sweep } from '../../pkg/rov_sim.js';
 import type { SweepSpec } from '../../pkg/rov_sim.js';
 import type { FromSweepWorker, SweepInfo, ToSweepWorker } from './sweep-protocol';
+import { startCore } from './wasm-init';
 
 const scope = self as unknown as {
   postMessage(message: FromSweepWorker): void;
@@ -98,7 +99,10 @@ function handle(m: ToSweepWorker): void {
   }
 }
 
-const booted = init().then(
+let gotCore: (m: WebAssembly.Module) => void = () => undefined;
+const core = new Promise<WebAssembly.Module>((r) => (gotCore = r));
+
+const booted = core.then((m) => startCore(m)).then(
   () => post({ type: 'booted' }),
   (e) => {
     post({ type: 'error', message: `could not start the wasm core: ${message(e)}` });
@@ -108,5 +112,9 @@ const booted = init().then(
 
 scope.onmessage = (e) => {
   const m = e.data;
+  if (m.type === 'core') {
+    gotCore(m.module);
+    return;
+  }
   void booted.then(() => handle(m), () => undefined);
 };

@@ -3,10 +3,9 @@
 // cursors (through onTime).
 import type { PlotLoop } from './plots/plots';
 import { h } from '../shared/dom';
-import { REF_COLOR, REF_DASH, fmt } from '../shared/format';
+import { REF_DASH, fmt, theme } from '../shared/format';
 
 const SPEEDS = [1, 2, 5, 10, 20];
-const BG = '#ffffff';
 
 const chan = (l: PlotLoop, name: string): Float64Array | undefined => {
   const i = l.data.names.indexOf(name);
@@ -57,6 +56,18 @@ export class Animation {
     if (this.idx === 0 && !this.playing) this.idx = this.t.length - 1; // show the end state first
     this.scrub.value = String(this.idx);
     this.fitView();
+    this.draw();
+    this.label();
+  }
+
+  /** Shows time t (the plots' cursor moved), unless playing; does not call back. */
+  follow(t: number): void {
+    if (this.playing || this.t.length < 2) return;
+    const dt = this.t[1] - this.t[0];
+    const i = Math.max(0, Math.min(this.t.length - 1, Math.round((t - this.t[0]) / dt)));
+    if (i === this.idx) return;
+    this.idx = i;
+    this.scrub.value = String(i);
     this.draw();
     this.label();
   }
@@ -137,7 +148,8 @@ export class Animation {
     const ctx = c.getContext('2d');
     if (!ctx) return;
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    ctx.fillStyle = BG;
+    const th = theme();
+    ctx.fillStyle = th.bg;
     ctx.fillRect(0, 0, w, hgt);
     if (this.loops.length === 0) return;
     const s = Math.min(w, hgt) / this.view.scale;
@@ -149,12 +161,12 @@ export class Animation {
 
     const ref = this.loops[0];
     const xd = chan(ref, 'x_d'), yd = chan(ref, 'y_d'), pd = chan(ref, 'psi_d');
-    if (xd && yd) this.polyline(ctx, xd, yd, xd.length - 1, X, Y, REF_COLOR, REF_DASH, 1.25, 0.7);
+    if (xd && yd) this.polyline(ctx, xd, yd, xd.length - 1, X, Y, th.ref, REF_DASH, 1.25, 0.7);
     for (const l of this.loops) {
       const x = chan(l, 'x'), y = chan(l, 'y');
       if (x && y) this.polyline(ctx, x, y, Math.min(i, x.length - 1), X, Y, l.style.color, l.style.dash, 2, 1);
     }
-    if (xd && yd && pd && i < xd.length) this.hull(ctx, X(xd[i]), Y(yd[i]), pd[i], this.view.hull * s, REF_COLOR, REF_DASH, false);
+    if (xd && yd && pd && i < xd.length) this.hull(ctx, X(xd[i]), Y(yd[i]), pd[i], this.view.hull * s, th.ref, REF_DASH, false);
     for (const l of this.loops) {
       const x = chan(l, 'x'), y = chan(l, 'y'), p = chan(l, 'psi');
       if (!x || !y || !p) continue;
@@ -166,8 +178,9 @@ export class Animation {
   private grid(ctx: CanvasRenderingContext2D, w: number, hgt: number, s: number, X: (x: number) => number, Y: (y: number) => number): void {
     const stepM = niceStep(this.view.scale / 6);
     ctx.save();
-    ctx.strokeStyle = '#e3e3e3';
-    ctx.fillStyle = '#555';
+    const th = theme();
+    ctx.strokeStyle = th.grid;
+    ctx.fillStyle = th.muted;
     ctx.lineWidth = 1;
     ctx.font = '11px system-ui, sans-serif';
     const xMin = this.view.cx - w / 2 / s, xMax = this.view.cx + w / 2 / s;

@@ -1,26 +1,32 @@
-// The Playground view: the parameter form, the run of the current configuration in the
-// worker, and what a result shows (plots, top view, metrics, claims, stability, legend,
-// downloads). Every number comes from the core through core/.
-import type { Compensation, Scenario } from '../../pkg/rov_sim.js';
+// The Playground view: the parameter form, the run of the current configuration on the worker
+// pool (streamed into the plots as it goes, the previous run faint behind it), and what a
+// finished run shows (plots, top view, metrics with their change against a pinned run,
+// claims, stability, legend, downloads). Every number comes from the core through core/.
+import type { Compensation, LoopMetrics, Scenario } from '../../pkg/rov_sim.js';
 import type { FromWorker, RunResult, StabilityEntry } from '../core/protocol';
+import type { LiveRun } from '../core/live-run';
 import type { Runner } from '../core/runner';
 import { showAlert } from '../shared/alert';
-import { byId, clear, h, lineSample } from '../shared/dom';
-import { downloadCsv, downloadJson } from '../shared/export';
-import { loopStyle, type LoopStyle } from '../shared/format';
+import { PRESET_LABELS } from '../shared/describe';
+import { byId } from '../shared/dom';
+import { downloadJson } from '../shared/export';
+import { loopStyle, onThemeChange, type LoopStyle } from '../shared/format';
 import { clone } from '../shared/paths';
 import type { Panel } from '../shared/share';
 import { Animation } from './animation';
-import { Controls, PRESET_LABELS, type AppState, type EditKind } from './controls/form';
-import { Plots, type PlotLoop } from './plots/plots';
-import { downloadPng } from './plots/png';
-import { renderClaims, renderMetrics, renderStability } from './tables';
+import { Controls, type AppState, type EditKind, type EditPhase } from './controls/form';
+import { EditTools } from './edit-tools';
+import type { Snapshot } from './history';
+import { wireExports } from './plot-exports';
+import { Plots, type PlotLoop, type PlotRun } from './plots/plots';
+import { renderExports, renderLegend, showClaims } from './results';
+import { renderMetrics, renderStability } from './tables';
 
-const DEBOUNCE_MS = 250;
+const TYPING_MS = 150;
 
 export interface PlaygroundHost {
-  /** The configuration changed (or a run was asked for): rewrite the link, tell other views. */
-  changed(): void;
+  /** The configuration changed: rewrite the link (`now`: at once, else soon), tell other views. */
+  changed(now: boolean): void;
   coreVersion(): string;
 }
 
@@ -28,14 +34,21 @@ export function presetState(presets: Record<string, Scenario>, name: string): Ap
   return { preset: name, config: clone(presets[name]), off: new Set(), log: false, logEst: false };
 }
 
+interface Pinned { run: PlotRun; metrics: LoopMetrics[]; title: string }
+
 export class Playground {
   state!: AppState;
   /** The run in flight came from a link: a validation error falls back to the preset. */
   fromLink = false;
+  edits!: EditTools;
+  readonly plots: Plots;
   private controls!: Controls;
-  private plots: Plots;
   private anim: Animation | null = null;
   private lastResult: RunResult | null = null;
+  private lastRun: PlotRun | null = null;
+  private lastTitle = '';
+  private live: PlotRun | null = null;
+  private pinned: Pinned | null = null;
   private lastRunJson = '';
   private loopIndex: number[] = []; // run-config loop index → state loop index, per current run
   private debounce = 0;
@@ -44,6 +57,8 @@ export class Playground {
   private statusEl = byId('status');
   private statusText = byId('status-text');
   private progress = byId<HTMLProgressElement>('progress');
+  private pinBtn = byId<HTMLButtonElement>('pin');
+  private claimsShown: boolean;
 
   constructor(
     private runner: Runner,
@@ -52,17 +67,32 @@ export class Playground {
     embed: boolean,
     private host: PlaygroundHost,
   ) {
-    this.plots = new Plots(panels, embed);
+    this.claimsShown = panels.claims !== null;
+    this.plots = new Plots(panels, embed, (t) => t !== null && this.anim?.follow(t));
     if (panels.animation) this.anim = new Animation(panels.animation, (t) => this.plots.setTime(t));
+    // What the plots drew, for the tests and perf.mjs: frames, and the run and samples shown.
+    this.plots.onFrame = (samples) => {
+      const ds = this.statusEl.dataset;
+      ds.frames = String(this.plots.frames);
+      ds.frameGen = String(this.live ? this.runner.current : this.lastResult?.gen ?? 0);
+      ds.frameSamples = String(samples);
+      ds.frameAt = performance.now().toFixed(1);
+    };
     this.listen();
+    onThemeChange(() => {
+      this.plots.rebuild();
+      this.anim?.draw();
+    });
   }
 
-  /** Shows `state` (from a link or a map cell) in the form and runs it. */
+  /** Shows `state` (from a link) in the form and runs it; the undo history starts from it. */
   load(state: AppState, fromLink: boolean): void {
     this.state = state;
     this.fromLink = fromLink;
-    this.controls = new Controls(byId('controls'), this.state, this.presets, (k, now) => this.onEdit(k, now));
+    this.controls = new Controls(byId('controls'), this.state, this.presets, (k, p) => this.onEdit(k, p));
     this.controls.render();
+    this.edits ??= new EditTools(this.presets, () => this.state, (s, what) => this.restore(s, what));
+    this.edits.restart();
     this.syncToggles();
     this.requestRun(true);
   }
@@ -73,8 +103,23 @@ export class Playground {
     this.state.off = new Set();
     this.fromLink = false;
     this.controls.render();
+    this.edits.commit();
     byId('results').focus({ preventScroll: true });
     this.requestRun(true);
+  }
+
+  /** The title of the configuration now ("Case 1 · modified: μ = 0.4"). */
+  title(): string {
+    return this.edits?.title() ?? PRESET_LABELS[this.state.preset] ?? this.state.preset;
+  }
+
+  private restore(s: Snapshot, _what: string): void {
+    this.state.preset = s.preset;
+    this.state.config = s.config;
+    this.state.off = new Set(s.off);
+    this.fromLink = false;
+    this.controls.render();
+    this.requestRun();
   }
 
   /** The configuration that runs: switched-off loops left out. */
@@ -95,9 +140,10 @@ export class Playground {
     this.progress.hidden = s !== 'running';
   }
 
-  requestRun(force = false): void {
+  requestRun(force = false, linkNow = true): void {
     clearTimeout(this.debounce);
-    this.host.changed();
+    this.host.changed(linkNow);
+    this.edits?.refresh();
     const { config, index } = this.runConfig();
     const json = JSON.stringify(config);
     if (!force && json === this.lastRunJson) {
@@ -109,18 +155,28 @@ export class Playground {
     // The edit that asked for this run (or the page's start, for the first run).
     this.runAskedAt = this.editStarted ?? (this.lastResult ? performance.now() : 0);
     this.editStarted = null;
-    this.runner.run(config);
+    const gen = this.runner.run(config);
+    this.statusEl.dataset.runGen = String(gen);
+    this.statusEl.dataset.askedAt = this.runAskedAt.toFixed(1);
+    this.live = { loops: [], tEnd: Number(config.integrator?.t_end) || 0 };
+    this.plots.show(this.live, this.ghost(true), this.state.log, this.state.logEst, true);
     this.progress.value = 0;
     this.setStatus('running', 'Running…');
   }
 
-  private onEdit(kind: EditKind, now: boolean): void {
+  /** The faint run behind: the pinned one, else (while a new run comes in) the previous one. */
+  private ghost(streaming: boolean): PlotRun | null {
+    return this.pinned?.run ?? (streaming ? this.lastRun : null);
+  }
+
+  private onEdit(kind: EditKind, phase: EditPhase): void {
     this.editStarted ??= performance.now();
     this.fromLink = false;
     if (kind === 'structure') this.controls.render();
     clearTimeout(this.debounce);
-    if (now) this.requestRun();
-    else this.debounce = window.setTimeout(() => this.requestRun(), DEBOUNCE_MS);
+    if (phase === 'commit') this.edits.commit();
+    if (phase === 'typing') this.debounce = window.setTimeout(() => this.requestRun(false, false), TYPING_MS);
+    else this.requestRun(false, phase === 'commit');
   }
 
   private stylesOf(ids: string[]): Map<string, LoopStyle> {
@@ -130,17 +186,13 @@ export class Playground {
   }
 
   showClaims(): void {
-    const root = byId('claims');
+    if (!this.claimsShown) return; // an embed without the claims panel does not compute them
     const c = this.state.preset === 'case2' ? 2 : 1;
     const reading: Compensation = this.controls.reading() ?? 'literal';
-    const report = this.runner.claims(c, reading);
-    const note = `Computed by the core from the paper’s own configurations (not your edits): claims 1–4 on case ${c}, claim 5 compares case 2 with case 1; compensation reading “${reading}”. Thresholds for “about”, “far”, “barely” are in src/claims.rs.`;
-    renderClaims(root, report, note);
-    root.dataset.state = report ? 'ready' : 'pending';
-    root.dataset.key = `${c}:${reading}`;
+    showClaims(this.runner.claims(c, reading), c, reading);
   }
 
-  // ---------------------------------------------------------------- the worker's answers
+  // ---------------------------------------------------------------- the workers' answers
 
   validated(msg: FromWorker & { type: 'validated' }): void {
     if (msg.report.errors.length > 0 && this.fromLink) {
@@ -161,12 +213,23 @@ export class Playground {
     if (msg.report.errors.length > 0) {
       this.setStatus('invalid', `The configuration has ${msg.report.errors.length} problem(s), marked beside the fields; the plots show the last valid run.`);
       this.editStarted = null;
+      this.live = null;
+      this.plots.show(this.lastRun, this.pinned?.run ?? null, this.state.log, this.state.logEst, false);
     }
   }
 
-  progressed(msg: FromWorker & { type: 'progress' }): void {
-    this.progress.value = msg.totalSteps ? msg.stepsDone / msg.totalSteps : 0;
-    this.statusText.textContent = `Running… t = ${msg.t.toFixed(1)} s of ${msg.tEnd} s`;
+  /** New samples of loop `index` of the run in flight: the plots fill in. */
+  chunk(run: LiveRun, index: number): void {
+    const live = this.live;
+    if (!live || run.gen !== this.runner.current) return;
+    const d = run.loops[index];
+    if (d && !live.loops.some((l) => l.data === d)) {
+      const styles = this.stylesOf(run.loops.map((l, k) => l?.id ?? `#${k}`));
+      live.loops = run.loops.filter((l): l is NonNullable<typeof l> => l !== null).map((l) => ({ id: l.id, style: styles.get(l.id)!, data: l }));
+    }
+    this.plots.grew();
+    this.progress.value = run.progress();
+    this.statusText.textContent = `Running… t = ${run.time().toFixed(1)} s of ${run.tEnd} s`;
   }
 
   result(msg: RunResult): void {
@@ -174,11 +237,14 @@ export class Playground {
     this.lastResult = msg;
     const styles = this.stylesOf(msg.loops.map((l) => l.id));
     const loops: PlotLoop[] = msg.loops.map((d) => ({ id: d.id, style: styles.get(d.id)!, data: d }));
-    this.plots.update(loops, this.state.log, this.state.logEst);
+    this.lastRun = { loops, tEnd: Number(msg.scenario.integrator.t_end) };
+    this.lastTitle = this.title();
+    this.live = null;
+    this.plots.show(this.lastRun, this.ghost(false), this.state.log, this.state.logEst, false);
     this.anim?.setLoops(loops);
-    renderMetrics(byId('metrics'), msg.metrics, styles);
-    this.renderLegend(msg, styles);
-    this.renderExports(msg);
+    renderMetrics(byId('metrics'), msg.metrics, styles, this.pinned?.metrics ?? null);
+    renderLegend(msg.metrics, styles, this.pinned ? `the pinned run (${this.pinned.title})` : null);
+    renderExports(msg.loops);
     this.showClaims();
     // uPlot commits its drawing in a microtask; after the next frame's paint every panel is on
     // screen, and only then is the run reported finished (the tests and perf.mjs wait on it).
@@ -188,47 +254,34 @@ export class Playground {
       const diverged = msg.metrics.filter((m) => m.status.state === 'diverged').map((m) => m.id);
       if (diverged.length) this.statusEl.dataset.diverged = diverged.join(',');
       else delete this.statusEl.dataset.diverged;
-      this.setStatus('finished', `Finished: ${msg.loops.length} loop(s), ${msg.metrics[0]?.steps ?? 0} steps each, ${(msg.elapsedMs / 1000).toFixed(2)} s in the core${diverged.length ? `; diverged: ${diverged.join(', ')}` : ''}.`);
+      this.setStatus('finished', `Finished: ${msg.loops.length} loop(s), ${msg.metrics[0]?.steps ?? 0} steps each, ${(msg.elapsedMs / 1000).toFixed(2)} s in the core on ${msg.workers} worker(s)${diverged.length ? `; diverged: ${diverged.join(', ')}` : ''}.`);
       this.statusEl.dataset.run = String(msg.gen);
       this.statusEl.dataset.latencyMs = latency.toFixed(1);
       this.statusEl.dataset.coreMs = msg.elapsedMs.toFixed(1);
       this.statusEl.dataset.workerMs = msg.wallMs.toFixed(1);
+      this.statusEl.dataset.workers = String(msg.workers);
     }, 0));
   }
 
-  failed(message: string, forRun: boolean): void {
-    if (forRun) {
-      this.setStatus('error', `Error: ${message}`);
-      this.editStarted = null;
-    } else {
-      const root = byId('claims');
-      root.dataset.state = 'error';
-      root.append(h('p', { class: 'error' }, message));
-    }
+  failed(message: string): void {
+    this.setStatus('error', `Error: ${message}`);
+    this.editStarted = null;
   }
 
-  // ---------------------------------------------------------------- result parts
+  // ---------------------------------------------------------------- pin, toggles, downloads
 
-  private renderLegend(result: RunResult, styles: Map<string, LoopStyle>): void {
-    const legend = byId('legend');
-    clear(legend);
-    const list = h('ul', {});
-    list.append(h('li', {}, lineSample('#444444', [6, 4], 2), ' reference η_d'));
-    for (const m of result.metrics) {
-      const st = styles.get(m.id)!;
-      list.append(h('li', {}, lineSample(st.color, st.dash, 3), ' ', h('code', {}, m.id), ` — ${m.observer} + ${m.controller}${m.compensation ? ` (${m.compensation})` : ''}`));
-    }
-    legend.append(list);
-  }
-
-  private renderExports(result: RunResult): void {
-    const box = byId('export-csv');
-    clear(box);
-    for (const l of result.loops) {
-      const b = h('button', { type: 'button', 'data-csv': l.id }, `CSV: ${l.id}`);
-      b.addEventListener('click', () => downloadCsv(l));
-      box.append(b);
-    }
+  private togglePin(): void {
+    if (this.pinned) this.pinned = null;
+    else if (this.lastRun && this.lastResult) this.pinned = { run: this.lastRun, metrics: this.lastResult.metrics, title: this.lastTitle };
+    this.pinBtn.setAttribute('aria-pressed', String(this.pinned !== null));
+    this.pinBtn.textContent = this.pinned ? 'Unpin run' : 'Pin run';
+    this.pinBtn.title = this.pinned ? `Pinned: ${this.pinned.title}` : 'Keep this run as a faint ghost on every plot, and show each metric’s change against it';
+    const r = this.lastResult;
+    if (!r) return;
+    const styles = this.stylesOf(r.loops.map((l) => l.id));
+    this.plots.show(this.live ?? this.lastRun, this.live ? this.ghost(true) : this.ghost(false), this.state.log, this.state.logEst, this.live !== null);
+    renderMetrics(byId('metrics'), r.metrics, styles, this.pinned?.metrics ?? null);
+    renderLegend(r.metrics, styles, this.pinned ? `the pinned run (${this.pinned.title})` : null);
   }
 
   private syncToggles(): void {
@@ -241,14 +294,12 @@ export class Playground {
     for (const [id, key] of [['log-toggle', 'log'], ['log-est-toggle', 'logEst']] as const) {
       byId<HTMLInputElement>(id).addEventListener('change', (e) => {
         this.state[key] = (e.target as HTMLInputElement).checked;
-        this.host.changed();
-        const r = this.lastResult;
-        if (r) {
-          const styles = this.stylesOf(r.loops.map((l) => l.id));
-          this.plots.update(r.loops.map((d) => ({ id: d.id, style: styles.get(d.id)!, data: d })), this.state.log, this.state.logEst);
-        }
+        this.host.changed(true);
+        this.plots.show(this.live ?? this.lastRun, this.ghost(this.live !== null), this.state.log, this.state.logEst, this.live !== null);
       });
     }
+    this.pinBtn.addEventListener('click', () => this.togglePin());
+    byId('reset-zoom').addEventListener('click', () => this.plots.resetZoom());
     byId('export-json').addEventListener('click', () => {
       const r = this.lastResult;
       if (!r) return;
@@ -260,12 +311,7 @@ export class Playground {
         scenario: r.scenario, metrics: r.metrics, units,
       });
     });
-    document.addEventListener('click', (e) => {
-      const b = (e.target as HTMLElement).closest<HTMLButtonElement>('button[data-png]');
-      if (!b) return;
-      const hd = this.plots.charts().find((c) => c.name === b.dataset.png);
-      if (hd) void downloadPng(hd);
-    });
+    wireExports(this.plots, () => this.title(), () => `rov-sim ${this.host.coreVersion()} · ${location.href.length > 120 ? `${location.href.slice(0, 117)}…` : location.href}`);
     byId('controls').addEventListener('submit', (e) => e.preventDefault());
   }
 }

@@ -62,18 +62,37 @@ function statusText(m: LoopMetrics): string {
   return s.state === 'diverged' ? `diverged at t = ${fmt(s.t)} s: ${s.cause ?? ''}` : s.state;
 }
 
-export function renderMetrics(root: HTMLElement, metrics: LoopMetrics[], styles: Map<string, LoopStyle>): void {
+/** The change of a value against the pinned run's: relative where that means something. */
+function deltaCell(v: unknown, was: unknown, unit: string, loop: string, key: string): HTMLTableCellElement {
+  const a = typeof v === 'number' ? v : null, b = typeof was === 'number' ? was : null;
+  const d = a !== null && b !== null ? a - b : null;
+  const td = h('td', { class: 'delta', 'data-loop': loop, 'data-key': key, 'data-delta': d === null ? 'null' : String(d) });
+  if (d === null) {
+    td.textContent = a === b ? '' : '—';
+    return td;
+  }
+  td.title = `${d >= 0 ? '+' : ''}${String(d)} ${unit}`.trim() + ` (pinned ${String(b)})`;
+  if (d === 0) td.textContent = '=';
+  else if (b !== 0 && Number.isFinite(d / b!)) td.textContent = `${d > 0 ? '+' : '−'}${fmt(Math.abs((100 * d) / b!), 3)} %`;
+  else append(td, `${d > 0 ? '+' : '−'}${fmt(Math.abs(d))}`, unit ? h('span', { class: 'unit' }, ` ${unit}`) : null);
+  if (d !== 0) td.classList.add(d > 0 ? 'up' : 'down');
+  return td;
+}
+
+export function renderMetrics(root: HTMLElement, metrics: LoopMetrics[], styles: Map<string, LoopStyle>, pinned: LoopMetrics[] | null = null): void {
   clear(root);
+  const pin = new Map((pinned ?? []).map((m) => [m.id, m]));
   const head = h('tr', {}, h('th', { scope: 'col' }, 'metric'), h('th', { scope: 'col' }, 'DOF'),
-    ...metrics.map((m) => {
+    ...metrics.flatMap((m) => {
       const st = styles.get(m.id);
-      return h('th', { scope: 'col' }, st ? lineSample(st.color, st.dash, 3) : null, ' ', h('code', {}, m.id));
+      const th = h('th', { scope: 'col' }, st ? lineSample(st.color, st.dash, 3) : null, ' ', h('code', {}, m.id));
+      return pin.has(m.id) ? [th, h('th', { scope: 'col', class: 'delta' }, 'Δ vs pinned')] : [th];
     }));
   const table = h('table', { class: 'metrics', 'data-table': 'metrics' },
-    h('caption', {}, 'Metrics of each loop (the core\'s LoopMetrics; hover a cell for the full-precision value)'),
+    h('caption', {}, `Metrics of each loop (the core's LoopMetrics; hover a cell for the full-precision value)${pinned ? '; Δ: the change from the pinned run, same loop' : ''}`),
     h('thead', {}, head));
   for (const g of ROWS) {
-    const body = h('tbody', {}, h('tr', { class: 'group' }, h('th', { scope: 'rowgroup', colspan: metrics.length + 2 }, g.group)));
+    const body = h('tbody', {}, h('tr', { class: 'group' }, h('th', { scope: 'rowgroup', colspan: metrics.length + pin.size + 2 }, g.group)));
     for (const row of g.rows) {
       if (row.dofs) {
         const names = row.key.startsWith('estimation') || row.key.startsWith('tau') ? DOF_FORCE : DOF_TRACK;
@@ -81,16 +100,26 @@ export function renderMetrics(root: HTMLElement, metrics: LoopMetrics[], styles:
           const tr = h('tr', {},
             k === 0 ? h('th', { scope: 'rowgroup', rowspan: 3 }, row.label) : null,
             h('th', { scope: 'row' }, names[k]));
-          for (const m of metrics) tr.append(numCell(getPath(m, `${row.key}[${k}]`), unitOf(row, k), m.id, `${row.key}[${k}]`));
+          for (const m of metrics) {
+            const key = `${row.key}[${k}]`;
+            tr.append(numCell(getPath(m, key), unitOf(row, k), m.id, key));
+            const p = pin.get(m.id);
+            if (p) tr.append(deltaCell(getPath(m, key), getPath(p, key), unitOf(row, k), m.id, key));
+          }
           body.append(tr);
         }
       } else {
         const tr = h('tr', {}, h('th', { scope: 'row', colspan: 2 }, row.label, row.unit ? h('span', { class: 'unit' }, ` (${row.unit})`) : null));
         for (const m of metrics) {
+          const p = pin.get(m.id);
           if (row.text) {
             const v = row.key === 'status' ? statusText(m) : getPath(m, row.key);
             tr.append(h('td', { 'data-loop': m.id, 'data-key': row.key, class: m.status.state === 'diverged' && row.key === 'status' ? 'fail' : null }, v === null || v === undefined ? '—' : String(v)));
-          } else tr.append(numCell(getPath(m, row.key), row.unit, m.id, row.key));
+            if (p) tr.append(h('td', { class: 'delta' }));
+          } else {
+            tr.append(numCell(getPath(m, row.key), row.unit, m.id, row.key));
+            if (p) tr.append(deltaCell(getPath(m, row.key), getPath(p, row.key), row.unit, m.id, row.key));
+          }
         }
         body.append(tr);
       }
@@ -128,7 +157,7 @@ export function renderStability(root: HTMLElement, loops: { id: string; entry: S
       h('td', { class: e.holds ? 'pass' : 'fail' }, e.holds ? '✓ holds' : '✗ violated: κ1 ≤ 0, eq 26 gives no guarantee')));
   }
   table.append(body);
-  root.append(h('div', { class: 'table-scroll' }, table));
+  root.append(h('div', { class: 'table-scroll', tabindex: 0, role: 'region', 'aria-label': 'stability table, scrollable' }, table));
 }
 
 export function renderClaims(root: HTMLElement, report: ClaimsReport | null, note: string): void {
@@ -152,8 +181,19 @@ export function renderClaims(root: HTMLElement, report: ClaimsReport | null, not
         ` ${ch.description} — `, h('em', {}, ch.criterion), figs));
     }
     list.append(h('li', { 'data-claim': c.number, 'data-pass': String(c.pass), class: c.pass ? 'pass' : 'fail' },
-      h('p', {}, h('span', { class: `badge ${c.pass ? 'pass' : 'fail'}` }, c.pass ? '✓ HOLDS' : '✗ FAILS'), ` Claim ${c.number}: ${c.statement}`),
+      h('h3', { class: 'claim-h' }, h('span', { class: `badge ${c.pass ? 'pass' : 'fail'}` }, c.pass ? '✓ HOLDS' : '✗ FAILS'), ` Claim ${c.number} (${c.number === 5 ? 'case 2 against case 1' : `case ${report.case}`}): ${c.statement}`),
       h('details', {}, h('summary', {}, `${c.checks.length} checks, with our numbers`), checks)));
   }
   root.append(list);
+}
+
+/** How the claims came out: held, held in part (some checks pass), failed. */
+export function claimsTally(report: ClaimsReport): { hold: number; part: number; fail: number } {
+  const t = { hold: 0, part: 0, fail: 0 };
+  for (const c of report.claims) {
+    if (c.pass) t.hold++;
+    else if (c.checks.some((ch) => ch.pass === true)) t.part++;
+    else t.fail++;
+  }
+  return t;
 }

@@ -1,15 +1,19 @@
-// The parameter form. It edits the config in place at the core's paths and reports each edit;
-// it never checks values itself: the core's validate() messages are shown beside the fields.
+// The parameter form. It edits the config in place at the core's paths and reports each edit
+// (typing, a live slider move, or a committed edit); it never checks values itself: the
+// core's validate() messages are shown beside the fields.
 import type { Compensation, LoopConfig, Report, Scenario } from '../../../pkg/rov_sim.js';
 import { byId, clear, h, lineSample, nextId } from '../../shared/dom';
 import { loopStyle } from '../../shared/format';
 import {
-  CONTROLLER, CONTROLLER_LABEL, CONTROLLER_TYPES, DISTURBANCE, DISTURBANCE_TYPES, DOF, INITIAL, INTEGRATOR,
-  OBSERVER, OBSERVER_LABEL, OBSERVER_TYPES, OTHER, REFERENCE, REFERENCE_TYPES, SINUSOID, VEHICLE, type Field,
+  CONTROLLER, CONTROLLER_LABEL, CONTROLLER_TYPES, INITIAL, INTEGRATOR, OBSERVER, OBSERVER_LABEL, OBSERVER_TYPES, OTHER, VEHICLE, type Field,
 } from '../../shared/params';
-import { clone } from '../../shared/paths';
-import { controllerDefaults, disturbanceDefaults, freshId, observerDefaults, referenceDefaults } from './defaults';
-import { FieldKit } from './fields';
+import { equation } from '../../shared/equations';
+import { controllerDefaults, freshId, observerDefaults } from './defaults';
+import { FieldKit, type FieldContext } from './fields';
+import { Messages } from './messages';
+import { disturbanceSection, referenceSection, scenarioSection } from './sections';
+
+export { PRESET_LABELS } from '../../shared/describe';
 
 export interface AppState {
   preset: string;
@@ -21,108 +25,65 @@ export interface AppState {
   logEst: boolean;
 }
 
-/** `structure`: re-render the form; `value`: a number typed (debounced unless `now`). */
+/** `structure`: re-render the form; `value`: a value changed in place. */
 export type EditKind = 'value' | 'structure';
-export type OnEdit = (kind: EditKind, now: boolean) => void;
-
-export const PRESET_LABELS: Record<string, string> = {
-  case1: 'Case 1 — paper Fig. 4 (μ = 0.1, a = 1)',
-  case2: 'Case 2 — paper Fig. 5 (μ = 0.4, a = 2)',
-  figure_eight: 'Figure-eight (not in the paper)',
-  line: 'Straight line (not in the paper)',
-};
+/**
+ * `typing`: a text field changed (re-run after a pause); `live`: a slider moves (re-run now,
+ * not yet an undo step); `commit`: the edit is complete (re-run now, one undo step).
+ */
+export type EditPhase = 'typing' | 'live' | 'commit';
+export type OnEdit = (kind: EditKind, phase: EditPhase) => void;
 
 const MAX_LOOPS = 8;
-const MAX_TERMS = 16;
 
-export class Controls {
+/** What the form's sections share. */
+export interface FormApi {
+  state: AppState;
+  presets: Record<string, Scenario>;
+  kit: FieldKit;
+  reg: Messages;
+  onEdit: OnEdit;
+  details(title: string, ...children: (HTMLElement | null)[]): HTMLElement;
+  reading(): Compensation | null;
+  setReading(r: Compensation): void;
+}
+
+export class Controls implements FormApi {
+  readonly kit: FieldKit;
+  readonly reg: Messages;
   private open = new Set<string>();
-  private kit: FieldKit;
 
   constructor(
     private root: HTMLElement,
-    private state: AppState,
-    private presets: Record<string, Scenario>,
-    private onEdit: OnEdit,
+    readonly state: AppState,
+    readonly presets: Record<string, Scenario>,
+    readonly onEdit: OnEdit,
   ) {
-    this.kit = new FieldKit(state, onEdit, byId('config-issues'));
+    this.reg = new Messages(byId('config-issues'));
+    const ctx: FieldContext = { state, onEdit, reg: this.reg, linked: new Map() };
+    this.kit = new FieldKit(ctx);
   }
 
-  /** Rebuilds the whole form from the state (after a preset, type or loop change). */
+  /** Rebuilds the whole form from the state (after a preset, type or loop change, or undo). */
   render(): void {
-    this.kit.reset();
-    const focusedPath = (document.activeElement as HTMLElement | null)?.dataset?.path;
+    this.reg.reset();
+    const focused = document.activeElement as HTMLElement | null;
+    const focusedKey = focused?.dataset?.path ?? (focused?.dataset?.slider ? `slider:${focused.dataset.slider}` : undefined);
     clear(this.root);
-    const c = this.state.config;
     this.root.append(
-      this.presetSection(),
+      scenarioSection(this),
       this.loopsSection(),
-      this.section('Vehicle and model error', 'plant', VEHICLE),
-      this.section('Initial state', 'initial', INITIAL),
-      this.referenceSection(c),
-      this.disturbanceSection(c),
-      this.section('Integrator', 'integrator', INTEGRATOR),
-      this.section('Recorder and metrics', '', OTHER),
+      this.section('Vehicle and model error', 'plant', VEHICLE, 'vehicle', 'model'),
+      this.section('Initial state', 'initial', INITIAL, 'initial state'),
+      referenceSection(this),
+      disturbanceSection(this),
+      this.section('Integrator', 'integrator', INTEGRATOR, 'integrator'),
+      this.section('Recorder and metrics', '', OTHER, 'recorder and metrics'),
     );
-    if (focusedPath) this.root.querySelector<HTMLElement>(`[data-path="${CSS.escape(focusedPath)}"]`)?.focus();
-  }
-
-  // ---------------------------------------------------------------- sections
-
-  private presetSection(): HTMLElement {
-    const id = nextId('preset');
-    const select = h('select', { id, 'data-path': '#preset' });
-    for (const name of Object.keys(this.presets)) {
-      select.append(h('option', { value: name, selected: name === this.state.preset }, PRESET_LABELS[name] ?? name));
+    if (focusedKey) {
+      const sel = focusedKey.startsWith('slider:') ? `[data-slider="${CSS.escape(focusedKey.slice(7))}"]` : `[data-path="${CSS.escape(focusedKey)}"]`;
+      this.root.querySelector<HTMLElement>(sel)?.focus();
     }
-    select.addEventListener('change', () => {
-      const reading = this.reading();
-      this.state.preset = select.value;
-      this.state.config = clone(this.presets[select.value]);
-      this.state.off.clear();
-      if (reading) this.setReading(reading);
-      this.onEdit('structure', true);
-    });
-    const reset = h('button', { type: 'button', class: 'small' }, 'Reset');
-    reset.addEventListener('click', () => {
-      const reading = this.reading();
-      this.state.config = clone(this.presets[this.state.preset]);
-      this.state.off.clear();
-      if (reading) this.setReading(reading);
-      this.onEdit('structure', true);
-    });
-    const current = this.reading();
-    const radios = h('div', { class: 'radios', role: 'radiogroup', 'aria-labelledby': 'reading-label' });
-    for (const [value, text] of [
-      ['literal', 'literal — eq 20 as printed: φ frozen at 0 while ‖φ‖ < δ (so it never starts)'],
-      ['active', 'active — φ′ = −ρ2φ + e_f inside the dead zone'],
-    ] as const) {
-      const rid = nextId('reading');
-      const input = h('input', { type: 'radio', name: 'reading', id: rid, value, checked: current === value, 'data-path': `#reading-${value}` });
-      input.addEventListener('change', () => {
-        if (input.checked) {
-          this.setReading(value);
-          this.onEdit('structure', true);
-        }
-      });
-      radios.append(h('div', { class: 'radio' }, input, h('label', { for: rid }, text)));
-    }
-    const name = h('input', { type: 'text', id: nextId('name'), 'data-path': 'name', value: this.state.config.name ?? '', maxlength: 200, spellcheck: 'false', autocomplete: 'off' });
-    name.addEventListener('input', () => {
-      this.state.config.name = name.value;
-      this.onEdit('value', false);
-    });
-    this.kit.register('name', name);
-    return h('section', { class: 'ctl-section', 'aria-labelledby': 'ctl-preset-h' },
-      h('h3', { id: 'ctl-preset-h' }, 'Scenario'),
-      h('div', { class: 'field' }, h('label', { for: id }, 'Preset'), h('span', { class: 'row' }, select, reset),
-        h('small', { class: 'hint' }, 'Choosing or resetting a preset sets every parameter to it; the compensation reading is kept.')),
-      h('div', { class: 'field' },
-        h('span', { class: 'label', id: 'reading-label' }, 'Compensation reading (SPEC 7.4), all proposed loops'),
-        radios,
-        current === null ? h('small', { class: 'hint warn' }, 'The loops use different readings; each loop shows its own below.') : null),
-      h('div', { class: 'field' }, h('label', { for: name.id }, 'Label (free text)'), name, this.kit.msgFor('name')),
-    );
   }
 
   private loopsSection(): HTMLElement {
@@ -141,50 +102,51 @@ export class Controls {
         controller: controllerDefaults(this.presets, ctl.value, this.reading() ?? 'literal'),
       };
       this.state.config.loops.push(loop);
-      this.onEdit('structure', true);
+      this.onEdit('structure', 'commit');
     });
-    const msg = this.kit.msgFor('loops');
     return h('section', { class: 'ctl-section', 'aria-labelledby': 'ctl-loops-h' },
       h('h3', { id: 'ctl-loops-h' }, 'Loops to compare'),
       h('small', { class: 'hint' }, 'Any observer with any controller, 1–8 loops. The paper compares proposed + FTDO, proposed + HGDO and traditional BSMC.'),
       body,
       h('div', { class: 'add-loop' }, obs, ctl, add),
-      msg,
+      this.reg.msgFor('loops'),
     );
   }
 
   private loopBlock(loop: LoopConfig, i: number): HTMLElement {
     const base = `loops[${i}]`;
     const style = loopStyle(i);
-    const run = h('input', { type: 'checkbox', id: nextId('run'), checked: !this.state.off.has(i), 'data-path': `#run-${i}` });
+    const run = h('input', { type: 'checkbox', id: nextId('run'), checked: !this.state.off.has(i), 'data-path': `#run-${i}`, 'aria-label': `run loop ${i + 1} (${loop.id})` });
     run.addEventListener('change', () => {
       if (run.checked) this.state.off.delete(i);
       else this.state.off.add(i);
-      this.onEdit('structure', true);
+      this.onEdit('structure', 'commit');
     });
-    const idInput = h('input', { type: 'text', id: nextId('loopid'), value: loop.id, 'data-path': `${base}.id`, spellcheck: 'false', autocomplete: 'off', maxlength: 64 });
+    const idInput = h('input', { type: 'text', id: nextId('loopid'), value: loop.id, 'data-path': `${base}.id`, spellcheck: 'false', autocomplete: 'off', maxlength: 64, 'aria-label': `loop ${i + 1} id` });
     idInput.addEventListener('input', () => {
       loop.id = idInput.value;
-      this.onEdit('value', false);
+      this.onEdit('value', 'typing');
     });
-    idInput.addEventListener('change', () => this.onEdit('structure', true));
-    this.kit.register(`${base}.id`, idInput);
+    idInput.addEventListener('change', () => this.onEdit('structure', 'commit'));
+    this.reg.register(`${base}.id`, idInput);
 
     const obsSel = this.kit.typeSelect(`${base}.observer.type`, OBSERVER_TYPES, loop.observer.type, OBSERVER_LABEL, (t) => {
       loop.observer = observerDefaults(this.presets, t);
-    });
+    }, `loop ${i + 1}`);
     const ctlSel = this.kit.typeSelect(`${base}.controller.type`, CONTROLLER_TYPES, loop.controller.type, CONTROLLER_LABEL, (t) => {
       loop.controller = controllerDefaults(this.presets, t, this.reading() ?? 'literal');
-    });
+    }, `loop ${i + 1}`);
     const remove = h('button', { type: 'button', class: 'small', disabled: this.state.config.loops.length <= 1, 'aria-label': `remove loop ${loop.id}` }, 'Remove');
     remove.addEventListener('click', () => {
       this.state.config.loops.splice(i, 1);
       const off = [...this.state.off].filter((j) => j !== i).map((j) => (j > i ? j - 1 : j));
       this.state.off = new Set(off);
-      this.onEdit('structure', true);
+      this.onEdit('structure', 'commit');
     });
-    const obsFields = OBSERVER[loop.observer.type as keyof typeof OBSERVER] ?? [];
-    const ctlFields = CONTROLLER[loop.controller.type as keyof typeof CONTROLLER] ?? [];
+    const obsType = loop.observer.type;
+    const ctlType = loop.controller.type;
+    const obsFields = OBSERVER[obsType as keyof typeof OBSERVER] ?? [];
+    const ctlFields = CONTROLLER[ctlType as keyof typeof CONTROLLER] ?? [];
     const legend = h('legend', {}, lineSample(style.color, style.dash, 3), ` loop ${i + 1}: `, h('code', {}, loop.id));
     return h('fieldset', { class: `loop${this.state.off.has(i) ? ' off' : ''}`, 'data-loop': i },
       legend,
@@ -192,60 +154,22 @@ export class Controls {
         h('span', { class: 'check' }, run, h('label', { for: run.id }, 'run')),
         h('span', { class: 'field inline' }, h('label', { for: idInput.id }, 'id'), idInput),
         remove),
-      this.kit.msgFor(`${base}.id`),
-      this.kit.msgFor(base),
+      this.reg.msgFor(`${base}.id`),
+      this.reg.msgFor(base),
       obsSel,
-      obsFields.length ? this.keep(`${i}:observer`, h('details', { class: 'gains' }, h('summary', {}, `observer gains (${OBSERVER_LABEL[loop.observer.type]})`), ...obsFields.map((f) => this.kit.field(f, `${base}.observer`)))) : null,
+      obsFields.length ? this.keep(`${i}:observer`, h('details', { class: 'gains' }, h('summary', {}, `observer gains (${OBSERVER_LABEL[obsType]})`),
+        equation(obsType), ...obsFields.map((f) => this.kit.field(f, `${base}.observer`, `loop ${i + 1} observer`)))) : null,
       ctlSel,
-      this.keep(`${i}:controller`, h('details', { class: 'gains' }, h('summary', {}, 'controller gains'), ...ctlFields.map((f) => this.kit.field(f, `${base}.controller`)))),
+      this.keep(`${i}:controller`, h('details', { class: 'gains' }, h('summary', {}, 'controller gains'),
+        equation(ctlType), ...ctlFields.map((f) => this.kit.field(f, `${base}.controller`, `loop ${i + 1} controller`)))),
     );
   }
 
-  private referenceSection(c: Scenario): HTMLElement {
-    const t = c.reference.type;
-    const sel = this.kit.typeSelect('reference.type', REFERENCE_TYPES, t, { circle: 'circle (paper, eq 28)', line: 'straight line', figure_eight: 'figure-eight' }, (nt) => {
-      c.reference = referenceDefaults(this.presets, nt);
-    });
-    return this.details('Reference trajectory', sel, ...(REFERENCE[t] ?? []).map((f) => this.kit.field(f, 'reference')));
+  private section(title: string, base: string, fields: Field[], block: string, eq?: string): HTMLElement {
+    return this.details(title, eq ? equation(eq) : null, ...fields.map((f) => this.kit.field(f, base, block)));
   }
 
-  private disturbanceSection(c: Scenario): HTMLElement {
-    const d = c.disturbance;
-    const sel = this.kit.typeSelect('disturbance.type', DISTURBANCE_TYPES, d.type, { paper: 'paper, eq 29 × a', constant: 'constant', zero: 'zero', sinusoids: 'sum of sinusoids' }, (nt) => {
-      c.disturbance = disturbanceDefaults(nt);
-    });
-    const parts: (HTMLElement | null)[] = [sel, ...(DISTURBANCE[d.type] ?? []).map((f) => this.kit.field(f, 'disturbance'))];
-    if (d.type === 'sinusoids') {
-      d.dofs.forEach((dof, k) => {
-        const base = `disturbance.dofs[${k}]`;
-        const terms = dof.terms ?? [];
-        const block = h('fieldset', { class: 'dof' }, h('legend', {}, `${DOF[k]} (${k === 2 ? 'N·m' : 'N'})`),
-          this.kit.field({ key: 'bias', label: 'bias', unit: k === 2 ? 'N·m' : 'N', kind: 'num', range: 'finite', cite: 'eq 29' }, base));
-        terms.forEach((_, j) => {
-          const rm = h('button', { type: 'button', class: 'small', 'aria-label': `remove ${DOF[k]} term ${j + 1}` }, 'Remove term');
-          rm.addEventListener('click', () => {
-            terms.splice(j, 1);
-            this.onEdit('structure', true);
-          });
-          block.append(h('div', { class: 'term' }, h('span', { class: 'label' }, `term ${j + 1}`), ...SINUSOID.map((f) => this.kit.field(f, `${base}.terms[${j}]`)), rm));
-        });
-        const add = h('button', { type: 'button', class: 'small', disabled: terms.length >= MAX_TERMS }, `Add ${DOF[k]} term`);
-        add.addEventListener('click', () => {
-          dof.terms = [...terms, { amplitude: 0.1, frequency: 0.5, phase: 0, wave: 'sin' }];
-          this.onEdit('structure', true);
-        });
-        block.append(add, this.kit.msgFor(base));
-        parts.push(block);
-      });
-    }
-    return this.details('Disturbance τ_do', ...parts);
-  }
-
-  private section(title: string, base: string, fields: Field[]): HTMLElement {
-    return this.details(title, ...fields.map((f) => this.kit.field(f, base)));
-  }
-
-  private details(title: string, ...children: (HTMLElement | null)[]): HTMLElement {
+  details(title: string, ...children: (HTMLElement | null)[]): HTMLElement {
     return this.keep(title, h('details', { class: 'ctl-section' }, h('summary', {}, h('h3', {}, title)), ...children));
   }
 
@@ -256,12 +180,10 @@ export class Controls {
     return d;
   }
 
-  /** Shows the core's messages beside the fields (see FieldKit.showReport). */
+  /** Shows the core's messages beside the fields. */
   showReport(report: Report, loopIndex: number[]): void {
-    this.kit.showReport(report, loopIndex);
+    this.reg.showReport(report, loopIndex);
   }
-
-  // ---------------------------------------------------------------- helpers
 
   /** The reading shared by every proposed loop, or null if they differ (or there are none: literal). */
   reading(): Compensation | null {
@@ -270,7 +192,7 @@ export class Controls {
     return r.size === 1 ? [...r][0] : null;
   }
 
-  private setReading(reading: Compensation): void {
+  setReading(reading: Compensation): void {
     for (const l of this.state.config.loops) if (l.controller.type === 'proposed') l.controller.compensation = reading;
   }
 }

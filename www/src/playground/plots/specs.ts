@@ -1,22 +1,35 @@
-// What each time plot shows: for every chart of the four panels, its title, axis label with
-// unit, and one series per loop (plus the reference on the pose plots), from the core's channels.
+// What each plot shows: for every chart of the four panels, its title, axis label with unit,
+// and where each series' samples come from (a channel of the core, or the estimation error
+// τ_d − τ̂_d computed from two of them), for the run on screen and for a faint ghost run.
 import type { LoopData } from '../../core/protocol';
-import { REF_COLOR, REF_DASH, type LoopStyle } from '../../shared/format';
+import { type LoopStyle } from '../../shared/format';
 import type { Panel } from '../../shared/share';
 import { LOG_FLOOR } from './axes';
+import type { Samples } from './decimate';
 
 export interface PlotLoop {
   id: string;
   style: LoopStyle;
+  /** Samples 0 .. data.length are valid (a run in flight fills them as it goes). */
   data: LoopData;
 }
 
-export interface SeriesSpec {
+/** A run as the plots see it (the one in flight, the last finished, or a pinned one). */
+export interface PlotRun {
+  loops: PlotLoop[];
+  /** End of the run's time span (s). */
+  tEnd: number;
+}
+
+export interface SeriesDef {
   label: string;
   color: string;
   dash: number[];
   width: number;
-  values: ArrayLike<number | null>;
+  /** Loop id, or null for the reference. */
+  loop: string | null;
+  ghost: boolean;
+  source: Samples;
 }
 
 export interface ChartSpec {
@@ -26,8 +39,39 @@ export interface ChartSpec {
   yLabel: string;
   unit: string;
   log: boolean;
-  series: SeriesSpec[];
+  /** The series of this chart for one run (the reference first, where there is one). */
+  series(run: PlotRun, ghost: boolean): SeriesDef[];
 }
+
+export const col = (d: LoopData, name: string): Float64Array | undefined => {
+  const i = d.names.indexOf(name);
+  return i < 0 ? undefined : d.channels[i];
+};
+
+const samples = (d: LoopData, name: string): Samples | null => {
+  const t = col(d, 't'), y = col(d, name);
+  return t && y ? { t, y, len: d.length } : null;
+};
+
+// τ_d − τ̂_d per loop and DOF, filled up to the samples received (a run in flight grows).
+const estCache = new WeakMap<LoopData, Map<string, { e: Float64Array; filled: number }>>();
+function estError(d: LoopData, k: string): Samples | null {
+  const t = col(d, 't'), td = col(d, `taud_${k}`), th = col(d, `taudhat_${k}`);
+  if (!t || !td || !th) return null;
+  let m = estCache.get(d);
+  if (!m) estCache.set(d, (m = new Map()));
+  let c = m.get(k);
+  if (!c || c.e.length < td.length) m.set(k, (c = { e: new Float64Array(td.length), filled: 0 }));
+  for (let i = c.filled; i < d.length; i++) c.e[i] = td[i] - th[i];
+  c.filled = Math.max(c.filled, d.length);
+  return { t, y: c.e, len: d.length };
+}
+
+const logAbs = (v: number): number => (Number.isFinite(v) ? Math.max(Math.abs(v), LOG_FLOOR) : NaN);
+/** The transform a chart applies before drawing (|e| with a floor on log plots). */
+export const transformOf = (spec: ChartSpec): ((v: number) => number) => (spec.log ? logAbs : (v: number) => v);
+
+export const REF_STYLE = { color: '#444444', dash: [6, 4] };
 
 const DOFS = [
   { k: 'u', name: 'surge', unit: 'N' },
@@ -40,64 +84,59 @@ const POSE = [
   { ch: 'psi', ref: 'psi_d', err: 'e_psi', sym: 'ψ', unit: 'rad' },
 ];
 
-export const col = (d: LoopData, name: string): Float64Array | undefined => {
-  const i = d.names.indexOf(name);
-  return i < 0 ? undefined : d.channels[i];
-};
+function perLoop(run: PlotRun, ghost: boolean, source: (d: LoopData) => Samples | null): SeriesDef[] {
+  const out: SeriesDef[] = [];
+  for (const l of run.loops) {
+    const s = source(l.data);
+    if (s) out.push({ label: ghost ? `${l.id} (ghost)` : l.id, color: l.style.color, dash: l.style.dash, width: ghost ? 1.25 : 1.75, loop: l.id, ghost, source: s });
+  }
+  return out;
+}
 
-export function chartSpecs(loops: PlotLoop[], log: boolean, logEst: boolean): ChartSpec[] {
+/** Every time chart, in panel order; `refColor` is the theme's reference colour. */
+export function chartSpecs(log: boolean, logEst: boolean, refColor: string, hasObserver: boolean): ChartSpec[] {
   const out: ChartSpec[] = [];
-  const ref = loops[0]?.data;
-  POSE.forEach((p) => {
-    const series: SeriesSpec[] = [];
-    const r = ref && col(ref, p.ref);
-    if (r) series.push({ label: 'reference', color: REF_COLOR, dash: REF_DASH, width: 1.5, values: r });
-    for (const l of loops) series.push(loopSeries(l, col(l.data, p.ch)));
-    out.push({ name: `traj-${p.ch}`, panel: 'trajectory', title: `${p.sym} against time`, yLabel: `${p.sym} (${p.unit})`, unit: p.unit, log: false, series });
-  });
-  DOFS.forEach((d) => {
-    const series: SeriesSpec[] = [];
-    for (const l of loops) {
-      const td = col(l.data, `taud_${d.k}`);
-      const th = col(l.data, `taudhat_${d.k}`);
-      if (!td || !th) continue;
-      const e = new Float64Array(td.length);
-      for (let i = 0; i < td.length; i++) e[i] = logEst ? Math.max(Math.abs(td[i] - th[i]), LOG_FLOOR) : td[i] - th[i];
-      series.push(loopSeries(l, e));
-    }
-    if (series.length) {
+  for (const p of POSE) {
+    out.push({
+      name: `traj-${p.ch}`, panel: 'trajectory', title: `${p.sym} against time`, yLabel: `${p.sym} (${p.unit})`, unit: p.unit, log: false,
+      series: (run, ghost) => {
+        const ref = !ghost && run.loops[0] ? samples(run.loops[0].data, p.ref) : null;
+        const r: SeriesDef[] = ref ? [{ label: 'reference', color: refColor, dash: REF_STYLE.dash, width: 1.5, loop: null, ghost, source: ref }] : [];
+        return [...r, ...perLoop(run, ghost, (d) => samples(d, p.ch))];
+      },
+    });
+  }
+  if (hasObserver) {
+    for (const d of DOFS) {
       out.push({
         name: `est-${d.k}`, panel: 'estimation', title: `${d.name} estimation error`,
-        yLabel: logEst ? `|τ_d − τ̂_d| ${d.name} (${d.unit}, log)` : `τ_d − τ̂_d ${d.name} (${d.unit})`, unit: d.unit, log: logEst, series,
+        yLabel: logEst ? `|τ_d − τ̂_d| ${d.name} (${d.unit}, log)` : `τ_d − τ̂_d ${d.name} (${d.unit})`, unit: d.unit, log: logEst,
+        series: (run, ghost) => perLoop(run, ghost, (l) => estError(l, d.k)),
       });
     }
-  });
-  POSE.forEach((p) => {
-    const series = loops.map((l) => {
-      const e = col(l.data, p.err);
-      if (!e || !log) return loopSeries(l, e);
-      const a: (number | null)[] = new Array(e.length);
-      for (let i = 0; i < e.length; i++) a[i] = Number.isFinite(e[i]) ? Math.max(Math.abs(e[i]), LOG_FLOOR) : null;
-      return loopSeries(l, a);
-    });
+  }
+  for (const p of POSE) {
     out.push({
       name: `err-${p.ch}`, panel: 'tracking', title: `${p.sym} tracking error`,
-      yLabel: log ? `|${p.sym} − ${p.sym}_d| (${p.unit}, log)` : `${p.sym} − ${p.sym}_d (${p.unit})`, unit: p.unit, log, series,
+      yLabel: log ? `|${p.sym} − ${p.sym}_d| (${p.unit}, log)` : `${p.sym} − ${p.sym}_d (${p.unit})`, unit: p.unit, log,
+      series: (run, ghost) => perLoop(run, ghost, (l) => samples(l, p.err)),
     });
-  });
-  DOFS.forEach((d) => {
-    out.push({ name: `tau-${d.k}`, panel: 'inputs', title: `control input τ_${d.k}`, yLabel: `τ_${d.k} (${d.unit})`, unit: d.unit, log: false, series: loops.map((l) => loopSeries(l, col(l.data, `tau_${d.k}`))) });
-  });
+  }
+  for (const d of DOFS) {
+    out.push({
+      name: `tau-${d.k}`, panel: 'inputs', title: `control input τ_${d.k}`, yLabel: `τ_${d.k} (${d.unit})`, unit: d.unit, log: false,
+      series: (run, ghost) => perLoop(run, ghost, (l) => samples(l, `tau_${d.k}`)),
+    });
+  }
   return out;
 }
 
-function loopSeries(l: PlotLoop, values: ArrayLike<number | null> | undefined): SeriesSpec {
-  return { label: l.id, color: l.style.color, dash: l.style.dash, width: 1.75, values: values ?? [] };
-}
+/** Whether any loop of the run has an observer (so the estimation panel has plots). */
+export const anyObserver = (run: PlotRun | null): boolean => !!run?.loops.some((l) => col(l.data, 'taudhat_u'));
 
-export function padTo(values: ArrayLike<number | null>, n: number): ArrayLike<number | null> {
-  if (values.length === n) return values;
-  const out: (number | null)[] = new Array(n).fill(null);
-  for (let i = 0; i < Math.min(n, values.length); i++) out[i] = values[i];
-  return out;
+/** "solid", "dashed", "dotted", "dash-dot" — how a dash pattern reads, for labels. */
+export function dashName(dash: number[]): string {
+  if (dash.length === 0) return 'solid';
+  if (dash.length >= 4) return 'dash-dot';
+  return dash[0] <= 3 ? 'dotted' : dash[0] >= 12 ? 'long-dashed' : 'dashed';
 }

@@ -1,0 +1,72 @@
+// A run in flight, assembled from the workers' chunks: per loop (in config order) full-length
+// channel buffers filled as samples arrive, then the loops' metrics as each worker finishes.
+// The values are the core's, copied once into place: exact bits.
+import type { LoopMetrics, Scenario } from '../../pkg/rov_sim.js';
+import type { Chunk, GroupDone, LoopData, RunResult } from './protocol';
+
+export class LiveRun {
+  /** Per config loop index; null until its first chunk. */
+  readonly loops: (LoopData | null)[];
+  private metrics: (LoopMetrics | null)[];
+  private scenarios: Scenario[] = [];
+  private loopScenario: (Scenario['loops'][number] | null)[];
+  private groupsLeft: number;
+  private elapsedMs = 0;
+  private wallMs = 0;
+
+  constructor(readonly gen: number, n: number, private groups: number, readonly tEnd: number) {
+    this.loops = new Array(n).fill(null);
+    this.metrics = new Array(n).fill(null);
+    this.loopScenario = new Array(n).fill(null);
+    this.groupsLeft = groups;
+  }
+
+  add(c: Chunk): void {
+    let l = this.loops[c.index];
+    if (!l) {
+      const names = c.names ?? [];
+      l = { id: c.id, names, units: c.units ?? names.map(() => ''), channels: names.map(() => new Float64Array(c.total)), length: 0, total: c.total };
+      this.loops[c.index] = l;
+    }
+    const n = c.count;
+    for (let k = 0; k < l.channels.length; k++) l.channels[k].set(c.data.subarray(k * n, (k + 1) * n), c.start);
+    l.length = c.start + n;
+  }
+
+  /** Fraction of the samples in, over all loops (0–1). */
+  progress(): number {
+    const ls = this.loops;
+    if (ls.length === 0) return 0;
+    return ls.reduce((a, l) => a + (l && l.total ? l.length / l.total : 0), 0) / ls.length;
+  }
+
+  /** Time reached by the slowest loop (s). */
+  time(): number {
+    let t = Infinity;
+    for (const l of this.loops) t = Math.min(t, l && l.length > 0 ? l.channels[0][l.length - 1] : 0);
+    return Number.isFinite(t) ? t : 0;
+  }
+
+  /** Records a worker's finished loops; the whole result once every worker is done. */
+  groupDone(m: GroupDone): RunResult | null {
+    m.loops.forEach((i, k) => {
+      this.metrics[i] = m.metrics[k];
+      this.loopScenario[i] = m.scenario.loops[k];
+    });
+    this.scenarios.push(m.scenario);
+    this.elapsedMs = Math.max(this.elapsedMs, m.elapsedMs);
+    this.wallMs = Math.max(this.wallMs, m.wallMs);
+    if (--this.groupsLeft > 0) return null;
+    // Every worker validated the same config: its top-level fields are equal; loops in order.
+    const scenario: Scenario = { ...this.scenarios[0], loops: this.loopScenario.map((l) => l!) };
+    const loops = this.loops.map((l, i) => {
+      const d = l ?? { id: this.metrics[i]?.id ?? `loop ${i + 1}`, names: [], units: [], channels: [], length: 0, total: 0 };
+      // Trimmed to what was recorded (a diverged loop stops early): views, no copy.
+      return { ...d, channels: d.channels.map((c) => c.subarray(0, d.length)) };
+    });
+    return {
+      gen: this.gen, scenario, metrics: this.metrics.map((x) => x!), loops,
+      elapsedMs: this.elapsedMs, wallMs: this.wallMs, workers: this.groups,
+    };
+  }
+}

@@ -1,0 +1,105 @@
+// Min/max decimation to pixel columns: over a visible time span split into `n` columns (one
+// per device pixel of the plot), each column keeps the smallest and the largest sample in it,
+// in time order, so every peak stays on screen while a plot draws 2n points instead of 10⁴
+// per series. Series with different time grids (a pinned run with another dt or length) land
+// on the same columns, so they share one x array. Two extra points just outside the span,
+// interpolated linearly (what a line plot of the samples draws anyway), carry the lines to the
+// plot's edges when zoomed in past the sample spacing.
+
+export interface Columns {
+  x0: number;
+  x1: number;
+  n: number;
+}
+
+/** A series' samples: time and value arrays, the first `len` samples valid. */
+export interface Samples {
+  t: ArrayLike<number>;
+  y: ArrayLike<number>;
+  len: number;
+}
+
+/** x of each output point: the left edge point, two per column (its centre), the right edge point. */
+export function columnXs(c: Columns): Float64Array {
+  const w = (c.x1 - c.x0) / c.n;
+  const xs = new Float64Array(2 * c.n + 2);
+  xs[0] = c.x0 - w / 2;
+  for (let k = 0; k < c.n; k++) xs[2 * k + 1] = xs[2 * k + 2] = c.x0 + (k + 0.5) * w;
+  xs[2 * c.n + 1] = c.x1 + w / 2;
+  return xs;
+}
+
+/** First index with t[i] ≥ x among the first `len` samples (t ascending). */
+export function lowerBound(t: ArrayLike<number>, len: number, x: number): number {
+  let lo = 0, hi = len;
+  while (lo < hi) {
+    const mid = (lo + hi) >>> 1;
+    if (t[mid] < x) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
+/** The value at time x by linear interpolation between neighbouring samples; null outside or at a gap. */
+export function valueAt(s: Samples, x: number, f: (v: number) => number = (v) => v): number | null {
+  const i = lowerBound(s.t, s.len, x);
+  if (i >= s.len || i === 0) return i < s.len && s.t[i] === x ? finite(f(s.y[i])) : null;
+  const a = f(s.y[i - 1]), b = f(s.y[i]);
+  if (!Number.isFinite(a) || !Number.isFinite(b)) return null;
+  const ta = s.t[i - 1], tb = s.t[i];
+  return tb === ta ? b : a + ((b - a) * (x - ta)) / (tb - ta);
+}
+
+const finite = (v: number): number | null => (Number.isFinite(v) ? v : null);
+
+/**
+ * Decimates `s` (values passed through `f`, e.g. |e| for a log plot) onto columns `c`; writes
+ * 2n + 2 values into `out` (null where a column has no finite sample).
+ */
+export function decimate(s: Samples, c: Columns, out: (number | null)[], f: (v: number) => number = (v) => v): void {
+  const n = c.n;
+  const w = (c.x1 - c.x0) / n;
+  out.length = 2 * n + 2;
+  out.fill(null);
+  out[0] = valueAt(s, c.x0 - w / 2, f);
+  out[2 * n + 1] = valueAt(s, c.x1 + w / 2, f);
+  let i = lowerBound(s.t, s.len, c.x0);
+  let col = -1, lo = Infinity, hi = -Infinity, iLo = 0, iHi = 0;
+  const flush = () => {
+    if (col < 0 || lo > hi) return;
+    // In time order, so the line goes through both extremes the way the samples did.
+    out[2 * col + 1] = iLo <= iHi ? lo : hi;
+    out[2 * col + 2] = iLo <= iHi ? hi : lo;
+  };
+  for (; i < s.len; i++) {
+    const t = s.t[i];
+    if (t >= c.x1) break;
+    const k = Math.min(n - 1, Math.floor((t - c.x0) / w));
+    if (k !== col) {
+      flush();
+      col = k;
+      lo = Infinity;
+      hi = -Infinity;
+    }
+    const v = f(s.y[i]);
+    if (!Number.isFinite(v)) continue;
+    if (v < lo) { lo = v; iLo = i; }
+    if (v > hi) { hi = v; iHi = i; }
+  }
+  flush();
+}
+
+/** Smallest and largest finite value in `vs` (null when none). */
+export function extent(vs: ArrayLike<number | null>, into: [number, number] | null = null): [number, number] | null {
+  let r = into;
+  for (let i = 0; i < vs.length; i++) {
+    const v = vs[i];
+    if (v === null || !Number.isFinite(v)) continue;
+    if (!r) r = [v, v];
+    else {
+      if (v < r[0]) r[0] = v;
+      if (v > r[1]) r[1] = v;
+    }
+  }
+  return r;
+}

@@ -1,0 +1,158 @@
+// One plot against time (uPlot): the run's series decimated to the plot's pixel columns (with
+// the ghost run's on the same columns), the time span and y range set from outside (shared
+// zoom, per-plot y zoom), a vertical cursor at the shared cursor time, and legend values read
+// from the full-resolution samples at that time, not from the decimated points.
+import uPlot from 'uplot';
+import { fmt, theme } from '../../shared/format';
+import { LOG_FLOOR, MARKERS, axisSize, decadesOnly, logTicks } from './axes';
+import { columnXs, decimate, extent, valueAt } from './decimate';
+import { transformOf, type ChartSpec, type SeriesDef } from './specs';
+
+export interface ChartEnv {
+  embed: boolean;
+  /** The plot's height for a host of this width. */
+  height(host: HTMLElement): number;
+  /** The pointer moved over this plot to time t (null: left it). */
+  cursor(chart: TimeChart, t: number | null): void;
+  /** The shared cursor time (s), or null. */
+  cursorTime(): number | null;
+}
+
+const GHOST_ALPHA = 0.38;
+
+export class TimeChart {
+  u: uPlot | null = null;
+  defs: SeriesDef[] = [];
+  /** The y range set by zooming this plot, or null (fit the data). */
+  yZoom: [number, number] | null = null;
+  /** The y range drawn last. */
+  shownY: [number, number] = [0, 1];
+  private key = '';
+  private silent = false;
+
+  constructor(public spec: ChartSpec, readonly host: HTMLElement, private env: ChartEnv) {}
+
+  private get f(): (v: number) => number {
+    return transformOf(this.spec);
+  }
+
+  /** Draws `defs` over the time span `x`; rebuilds the uPlot only when the series change. */
+  draw(defs: SeriesDef[], x: [number, number]): void {
+    this.defs = defs;
+    const key = JSON.stringify([defs.map((d) => [d.label, d.color, d.dash, d.width, d.ghost]), this.spec.log, this.spec.yLabel, theme().dark]);
+    if (!this.u || key !== this.key) this.build(key);
+    const u = this.u!;
+    const cols = { x0: x[0], x1: x[1] > x[0] ? x[1] : x[0] + 1, n: Math.max(16, Math.round(u.bbox.width || this.host.clientWidth)) };
+    const xs = columnXs(cols);
+    const ys = defs.map((d) => {
+      const out: (number | null)[] = [];
+      decimate(d.source, cols, out, this.f);
+      return out;
+    });
+    const y = this.yZoom ?? this.autoRange(ys);
+    this.shownY = y;
+    u.batch(() => {
+      u.setData([xs, ...ys] as unknown as uPlot.AlignedData, false);
+      u.setScale('x', { min: cols.x0, max: cols.x1 });
+      u.setScale('y', { min: y[0], max: y[1] });
+    });
+    this.host.dataset.xRange = `${cols.x0},${cols.x1}`; // the visible time span, for tests and readers
+    this.host.dataset.yRange = `${y[0]},${y[1]}`;
+    const t = this.env.cursorTime();
+    if (t !== null) this.showCursor(t);
+  }
+
+  /** The y range that fits the decimated values (and stays put while they are all equal). */
+  private autoRange(ys: (number | null)[][]): [number, number] {
+    let r: [number, number] | null = null;
+    for (const y of ys) r = extent(y, r);
+    if (this.spec.log) {
+      const lo = Math.max(r?.[0] ?? LOG_FLOOR, LOG_FLOOR), hi = Math.max(r?.[1] ?? 1, lo * 10);
+      const [a, b] = uPlot.rangeLog(lo, hi, 10, true);
+      return [a ?? lo, b ?? hi];
+    }
+    if (!r) return [-1, 1];
+    if (r[0] === r[1]) return [r[0] - 1, r[1] + 1];
+    const [a, b] = uPlot.rangeNum(r[0], r[1], 0.05, true);
+    return [a ?? r[0], b ?? r[1]];
+  }
+
+  /** The exact value of series `k` at time t (full-resolution samples), or null. */
+  valueAt(k: number, t: number): number | null {
+    const d = this.defs[k];
+    return d ? valueAt(d.source, t, this.f) : null;
+  }
+
+  /** Moves this plot's cursor line to time t (from another plot, the scrubber or the keyboard). */
+  showCursor(t: number): void {
+    const u = this.u;
+    if (!u) return;
+    const left = u.valToPos(t, 'x');
+    if (!Number.isFinite(left)) return;
+    this.silent = true;
+    try {
+      u.setCursor({ left, top: u.bbox.height / devicePixelRatio / 2 }, false);
+      // uPlot redraws a legend only when the cursor changes data index: the time changed anyway.
+      u.setLegend({ idx: u.cursor.idx ?? 0 }, false);
+    } finally {
+      this.silent = false;
+    }
+  }
+
+  setSize(width: number, height: number): void {
+    const u = this.u;
+    if (u && (Math.abs(u.width - width) > 1 || Math.abs(u.height - height) > 1)) u.setSize({ width, height });
+  }
+
+  destroy(): void {
+    this.u?.destroy();
+    this.u = null;
+  }
+
+  private build(key: string): void {
+    this.u?.destroy();
+    this.host.replaceChildren();
+    this.key = key;
+    const th = theme();
+    const spec = this.spec;
+    const axis = { stroke: th.fg, grid: { stroke: th.grid, width: 1 }, ticks: { stroke: th.grid, width: 1 } };
+    const valueText = (k: number) => {
+      const t = this.env.cursorTime();
+      const v = t === null ? null : this.valueAt(k, t);
+      return v === null ? '—' : `${fmt(v)} ${spec.unit}`;
+    };
+    const opts: uPlot.Options = {
+      width: Math.max(this.env.embed ? 120 : 200, this.host.clientWidth),
+      height: this.env.height(this.host),
+      cursor: { y: false, drag: { x: false, y: false, setScale: false }, points: { show: false }, bind: { dblclick: () => null } },
+      select: { show: true, left: 0, top: 0, width: 0, height: 0 },
+      legend: { show: !this.env.embed, live: true, markers: MARKERS },
+      scales: {
+        x: { time: false, auto: false, range: (_u, min, max) => [min, max] },
+        y: spec.log ? { distr: 3, log: 10, auto: false, range: (_u, min, max) => [min, max] } : { auto: false, range: (_u, min, max) => [min, max] },
+      },
+      axes: [
+        { ...axis, label: 't (s)', size: 40, labelSize: 16 },
+        {
+          ...axis, label: spec.yLabel, size: axisSize, labelSize: 16,
+          ...(spec.log ? { values: logTicks, grid: { ...axis.grid, filter: decadesOnly }, ticks: { ...axis.ticks, filter: decadesOnly } } : {}),
+        },
+      ],
+      series: [
+        { label: 't (s)', value: () => { const t = this.env.cursorTime(); return t === null ? '—' : `${fmt(t)} s`; } },
+        ...this.defs.map((s, k) => ({
+          label: s.label, stroke: s.color, width: s.width, dash: s.dash, spanGaps: true, alpha: s.ghost ? GHOST_ALPHA : 1,
+          points: { show: false }, value: () => valueText(k),
+        })),
+      ],
+      hooks: {
+        setCursor: [(u) => {
+          if (this.silent) return;
+          const left = u.cursor.left ?? -1;
+          this.env.cursor(this, left >= 0 ? u.posToVal(left, 'x') : null);
+        }],
+      },
+    };
+    this.u = new uPlot(opts, [new Float64Array(0), ...this.defs.map(() => [])] as unknown as uPlot.AlignedData, this.host);
+  }
+}
