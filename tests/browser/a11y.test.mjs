@@ -159,6 +159,16 @@ test('opened from file:// the page says so within 5 s, styled, and how to serve 
   await page.close();
 });
 
+test('a browser without WebAssembly is told so at once, before anything else runs', async () => {
+  const page = await openPage(browser.context, null);
+  await page.addInitScript(() => {
+    delete window.WebAssembly;
+  });
+  const text = await bannerWithin5s(page, site.url, /This browser is too old for the playground/);
+  assert.match(text, /It lacks WebAssembly/);
+  await page.close();
+});
+
 test('the first-visit tour: four steps, dismissable, remembered; not in embeds', async () => {
   const page = await openPage(browser.context, site.url);
   // Reload only once everything has loaded (a reload aborts fetches in flight).

@@ -126,6 +126,7 @@ test('undo and redo step through edits and preset changes; the title, share titl
   assert.equal(await page.textContent('#scenario-title'), 'Case 1 · modified: μ = 0.4, a = 2');
   assert.equal(await page.title(), 'rov-sim — Case 1 · modified: μ = 0.4, a = 2');
   assert.match(await page.inputValue('#embed-snippet'), /title="rov-sim: Case 1 · modified: μ = 0\.4, a = 2"/);
+  assert.equal(await page.$eval('[data-path="#preset"]', (s) => s.selectedOptions[0].textContent), 'Case 1 — paper Fig. 4 (μ = 0.1, a = 1) · modified');
   const edited = await shownMetrics(page);
   // ArrowDown on the preset menu loads case 2: the page says where the edits went.
   let before = await currentRun(page);
@@ -174,11 +175,21 @@ test('pin: the pinned run stays as a faint ghost on every plot and the metrics s
   assert.equal(await page.getAttribute('#pin', 'aria-pressed'), 'true');
   await waitFinished(page, await editField('loops[0].controller.k2[0]', 5));
   const now = await shownMetrics(page);
-  // Ghost series on the time plots (uPlot's legend rows) and the x–y plot.
-  for (const name of ['traj-x', 'err-x', 'est-u', 'tau-r', 'traj-xy']) {
-    const labels = await page.$$eval(`[data-chart="${name}"] .u-legend .u-series th`, (els) => els.map((e) => e.textContent.trim()));
-    assert.ok(labels.includes('proposed_ftdo (ghost)'), `${name}: ${labels.join(' | ')}`);
-  }
+  // Ghost series on every plot: one per pinned loop (two with an observer on the estimation plots).
+  const ghosts = await page.$$eval('[data-chart]', (els) => Object.fromEntries(els.map((e) => [e.dataset.chart, e.dataset.ghosts])));
+  assert.equal(Object.keys(ghosts).length, 13);
+  for (const [name, n] of Object.entries(ghosts)) assert.equal(n, name.startsWith('est-') ? '2' : '3', name);
+  // Drawn: the ghost's faint colour under the run's lines shows in the pixels where they part.
+  const faint = await page.$eval('[data-chart="err-x"] canvas', (c) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      // #0072B2 at 38 % opacity on the (transparent) plot canvas: alpha ≈ 97 of 255.
+      if (Math.abs(d[i] - 0x00) + Math.abs(d[i + 1] - 0x72) + Math.abs(d[i + 2] - 0xb2) < 30 && d[i + 3] > 60 && d[i + 3] < 140) n++;
+    }
+    return n;
+  });
+  assert.ok(faint > 20, `${faint} faint pixels of the pinned proposed_ftdo`);
   assert.match(await page.textContent('#legend'), /faint: the pinned run \(Case 1\)/);
   // Δ cells: the change from the pinned run, exactly now − pinned.
   const deltas = await page.$$eval('#metrics td.delta[data-delta]', (els) => els.map((e) => ({ loop: e.dataset.loop, key: e.dataset.key, d: e.dataset.delta })));
@@ -194,8 +205,7 @@ test('pin: the pinned run stays as a faint ghost on every plot and the metrics s
   // Unpin: ghosts and Δ column gone.
   await page.click('#pin');
   assert.equal(await page.$$eval('#metrics td.delta', (els) => els.length), 0);
-  const labels = await page.$$eval('[data-chart="err-x"] .u-legend .u-series th', (els) => els.map((e) => e.textContent.trim()));
-  assert.ok(!labels.some((l) => /ghost/.test(l)));
+  assert.deepEqual(await page.$$eval('[data-chart]', (els) => [...new Set(els.map((e) => e.dataset.ghosts))]), ['0']);
   await waitFinished(page, await editField('loops[0].controller.k2[0]', 3));
 });
 
@@ -204,10 +214,9 @@ test('while a new run streams in, the previous run is ghosted automatically', as
   await page.locator('[data-chart="err-x"]').scrollIntoViewIfNeeded();
   const before = await editField('integrator.t_end', 300);
   await page.waitForFunction(() => document.getElementById('status').dataset.state === 'running');
-  await page.waitForFunction(() => [...document.querySelectorAll('[data-chart="err-x"] .u-legend .u-series th')].some((e) => /\(ghost\)/.test(e.textContent)));
+  await page.waitForFunction(() => document.querySelector('[data-chart="err-x"]').dataset.ghosts === '3');
   const run = await waitFinished(page, before);
-  const labels = await page.$$eval('[data-chart="err-x"] .u-legend .u-series th', (els) => els.map((e) => e.textContent.trim()));
-  assert.ok(!labels.some((l) => /ghost/.test(l)), 'no ghost once the run is in');
+  assert.equal(await page.getAttribute('[data-chart="err-x"]', 'data-ghosts'), '0', 'no ghost once the run is in');
   await waitFinished(page, await editField('integrator.t_end', 100));
   assert.ok(run > before);
 });

@@ -30,6 +30,7 @@
   if (!('noModule' in document.createElement('script'))) missing.push('JavaScript modules');
   if (typeof structuredClone !== 'function') missing.push('structuredClone');
   if (missing.length) {
+    document.documentElement.dataset.unsupported = missing.join(', ');
     banner('This browser is too old for the playground', 'It lacks ' + missing.join(', ') + '. Open the page in a current Firefox, Chrome, Edge or Safari (2022 or later).');
     return;
   }

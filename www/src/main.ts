@@ -181,6 +181,10 @@ function reloadFromHash(): void {
   play!.load(next.state, next.fromLink);
 }
 
+// public/boot-check.js found the browser lacking (and said so): start nothing.
+const unsupported = document.documentElement.dataset.unsupported;
+if (unsupported) throw new Error(`rov-sim: this browser lacks ${unsupported}`);
+
 // Failures of the core or a worker are said at the top, with what to do (issue: within 5 s).
 const CORE_FAILED = 'The simulation core could not start';
 const STARTING_MS = 4000;

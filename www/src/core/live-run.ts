@@ -4,6 +4,36 @@
 import type { LoopMetrics, Scenario } from '../../pkg/rov_sim.js';
 import type { Chunk, GroupDone, LoopData, RunResult } from './protocol';
 
+/**
+ * Channel buffers of runs superseded before they finished, for the next runs to fill (a drag
+ * starts dozens of runs a second; each would otherwise allocate 34 × 10⁴ doubles per loop).
+ * Only unfinished runs come back here: finished ones are shown, ghosted or pinned.
+ */
+class BufferPool {
+  private free = new Map<number, Float64Array[]>();
+  private held = 0;
+  private static readonly MAX = 512;
+
+  take(n: number): Float64Array {
+    const b = this.free.get(n)?.pop();
+    if (!b) return new Float64Array(n);
+    this.held--;
+    return b;
+  }
+
+  give(bufs: Float64Array[]): void {
+    for (const b of bufs) {
+      if (this.held >= BufferPool.MAX) return;
+      let list = this.free.get(b.length);
+      if (!list) this.free.set(b.length, (list = []));
+      list.push(b);
+      this.held++;
+    }
+  }
+}
+
+const pool = new BufferPool();
+
 export class LiveRun {
   /** Per config loop index; null until its first chunk. */
   readonly loops: (LoopData | null)[];
@@ -25,12 +55,18 @@ export class LiveRun {
     let l = this.loops[c.index];
     if (!l) {
       const names = c.names ?? [];
-      l = { id: c.id, names, units: c.units ?? names.map(() => ''), channels: names.map(() => new Float64Array(c.total)), length: 0, total: c.total };
+      l = { id: c.id, names, units: c.units ?? names.map(() => ''), channels: names.map(() => pool.take(c.total)), length: 0, total: c.total };
       this.loops[c.index] = l;
     }
     const n = c.count;
     for (let k = 0; k < l.channels.length; k++) l.channels[k].set(c.data.subarray(k * n, (k + 1) * n), c.start);
     l.length = c.start + n;
+  }
+
+  /** This run was superseded before it finished: its buffers go to the next runs. */
+  recycle(): void {
+    for (const l of this.loops) if (l) pool.give(l.channels);
+    this.loops.fill(null);
   }
 
   /** Fraction of the samples in, over all loops (0–1). */

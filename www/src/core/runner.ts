@@ -63,6 +63,7 @@ export class Runner {
   /** Starts a run of `config`; work in flight stops at its next chunk. Returns its number. */
   run(config: Scenario): number {
     this.gen += 1;
+    this.live?.recycle();
     const loops = Array.isArray(config?.loops) ? config.loops : [];
     this.grow(Math.min(coresAvailable(), Math.max(1, loops.length)));
     const groups = partition(loops, this.workers.length);
@@ -78,6 +79,7 @@ export class Runner {
   /** Stops the run in flight; nothing more of it is reported. */
   cancel(): void {
     this.gen += 1;
+    this.live?.recycle();
     this.live = null;
     for (const w of this.workers) this.post(w, { type: 'cancel', gen: this.gen });
   }

@@ -12,7 +12,7 @@ import { startCore } from './wasm-init';
 // Chunks aim at this many ms of stepping: short enough that a newer edit cancels within a
 // frame and that the first samples reach the page within a few ms, long enough that posting
 // costs little. The first chunk of a run is short (first pixels).
-const CHUNK_MS = 6;
+const CHUNK_MS = 10;
 const FIRST_STEPS = 400;
 const MIN_STEPS = 200;
 const MAX_STEPS = 40_000;

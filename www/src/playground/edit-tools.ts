@@ -2,7 +2,7 @@
 // modified: μ = 0.4, a = 2") that the status line, the page title and the share box follow,
 // and the notice that a preset replaced edits (one Undo brings them back).
 import type { Scenario } from '../../pkg/rov_sim.js';
-import { PRESET_SHORT, changes, scenarioTitle } from '../shared/describe';
+import { PRESET_LABELS, PRESET_SHORT, changes, scenarioTitle } from '../shared/describe';
 import { byId, clear, h } from '../shared/dom';
 import type { AppState } from './controls/form';
 import { History, type Snapshot } from './history';
@@ -81,6 +81,10 @@ export class EditTools {
     this.titleEl.textContent = title;
     this.titleEl.dataset.modified = String(title.includes('· modified'));
     document.title = `rov-sim — ${title}`;
+    // The preset menu says so too: "Case 1 — paper Fig. 4 (…) · modified".
+    const menu = document.querySelector<HTMLSelectElement>('[data-path="#preset"]');
+    const opt = menu?.selectedOptions[0];
+    if (opt) opt.textContent = `${PRESET_LABELS[opt.value] ?? opt.value}${title.includes('· modified') ? ' · modified' : ''}`;
     const { undo, redo } = this.history.peek();
     this.undoBtn.disabled = !undo;
     this.redoBtn.disabled = !redo;

@@ -19,10 +19,18 @@ import { EditTools } from './edit-tools';
 import type { Snapshot } from './history';
 import { wireExports } from './plot-exports';
 import { Plots, type PlotLoop, type PlotRun } from './plots/plots';
+import { noData } from './plots/specs';
 import { renderExports, renderLegend, showClaims } from './results';
 import { renderMetrics, renderStability } from './tables';
 
 const TYPING_MS = 150;
+// While a run streams in, the plots redraw at most this often (ms). While a slider moves: its
+// first samples at once, then every 60 ms. After a committed edit (Enter, release), whose run
+// ends soon: only if it takes longer than 250 ms — on a small machine every frame's commit
+// waits for the compositor, which competes with the workers for the cores.
+const LIVE_STREAM_MS = 60;
+const COMMIT_STREAM_MS = 250;
+const PROGRESS_MS = 100;
 
 export interface PlaygroundHost {
   /** The configuration changed: rewrite the link (`now`: at once, else soon), tell other views. */
@@ -48,6 +56,7 @@ export class Playground {
   private lastRun: PlotRun | null = null;
   private lastTitle = '';
   private live: PlotRun | null = null;
+  private progressAt = 0;
   private pinned: Pinned | null = null;
   private lastRunJson = '';
   private loopIndex: number[] = []; // run-config loop index → state loop index, per current run
@@ -140,6 +149,7 @@ export class Playground {
     this.progress.hidden = s !== 'running';
   }
 
+  /** `linkNow`: a committed edit (the link is rewritten at once, the plots stream slower). */
   requestRun(force = false, linkNow = true): void {
     clearTimeout(this.debounce);
     this.host.changed(linkNow);
@@ -158,8 +168,12 @@ export class Playground {
     const gen = this.runner.run(config);
     this.statusEl.dataset.runGen = String(gen);
     this.statusEl.dataset.askedAt = this.runAskedAt.toFixed(1);
-    this.live = { loops: [], tEnd: Number(config.integrator?.t_end) || 0 };
-    this.plots.show(this.live, this.ghost(true), this.state.log, this.state.logEst, true);
+    // The loops are known from the config: their plots are laid out now, filled as samples come.
+    this.live = {
+      loops: config.loops.map((l, k) => ({ id: l.id, style: loopStyle(index[k] ?? k), observer: l.observer?.type !== 'none', data: noData(l.id) })),
+      tEnd: Number(config.integrator?.t_end) || 0,
+    };
+    this.plots.show(this.live, this.ghost(true), this.state.log, this.state.logEst, true, linkNow ? COMMIT_STREAM_MS : LIVE_STREAM_MS, !linkNow);
     this.progress.value = 0;
     this.setStatus('running', 'Running…');
   }
@@ -223,20 +237,24 @@ export class Playground {
     const live = this.live;
     if (!live || run.gen !== this.runner.current) return;
     const d = run.loops[index];
-    if (d && !live.loops.some((l) => l.data === d)) {
-      const styles = this.stylesOf(run.loops.map((l, k) => l?.id ?? `#${k}`));
-      live.loops = run.loops.filter((l): l is NonNullable<typeof l> => l !== null).map((l) => ({ id: l.id, style: styles.get(l.id)!, data: l }));
-    }
+    const slot = live.loops[index];
+    if (d && slot && slot.data !== d) slot.data = d;
     this.plots.grew();
-    this.progress.value = run.progress();
-    this.statusText.textContent = `Running… t = ${run.time().toFixed(1)} s of ${run.tEnd} s`;
+    // Progress, at most every PROGRESS_MS (each write is a repaint), whatever plots are on screen.
+    const now = performance.now();
+    if (now - this.progressAt >= PROGRESS_MS) {
+      this.progressAt = now;
+      this.progress.value = run.progress();
+      this.statusText.textContent = `Running… t = ${run.time().toFixed(1)} s of ${run.tEnd} s`;
+    }
   }
 
   result(msg: RunResult): void {
+    const t0 = performance.now();
     this.fromLink = false;
     this.lastResult = msg;
     const styles = this.stylesOf(msg.loops.map((l) => l.id));
-    const loops: PlotLoop[] = msg.loops.map((d) => ({ id: d.id, style: styles.get(d.id)!, data: d }));
+    const loops: PlotLoop[] = msg.loops.map((d) => ({ id: d.id, style: styles.get(d.id)!, observer: d.names.includes('taudhat_u'), data: d }));
     this.lastRun = { loops, tEnd: Number(msg.scenario.integrator.t_end) };
     this.lastTitle = this.title();
     this.live = null;
@@ -246,6 +264,7 @@ export class Playground {
     renderLegend(msg.metrics, styles, this.pinned ? `the pinned run (${this.pinned.title})` : null);
     renderExports(msg.loops);
     this.showClaims();
+    this.statusEl.dataset.resultMs = (performance.now() - t0).toFixed(1);
     // uPlot commits its drawing in a microtask; after the next frame's paint every panel is on
     // screen, and only then is the run reported finished (the tests and perf.mjs wait on it).
     requestAnimationFrame(() => setTimeout(() => {

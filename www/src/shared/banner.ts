@@ -7,8 +7,8 @@ export type BannerKind = 'error' | 'info';
 
 export function showBanner(kind: BannerKind, title: string, text: string): void {
   const el = byId('banner');
-  // An error stays until the page is reloaded; a newer note does not replace it.
-  if (!el.hidden && el.dataset.kind === 'error' && kind === 'info') return;
+  // The first error is the cause: it stays until the page is reloaded, whatever follows it.
+  if (!el.hidden && el.dataset.kind === 'error') return;
   clear(el);
   el.removeAttribute('style');
   el.dataset.kind = kind;

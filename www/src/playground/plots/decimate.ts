@@ -89,6 +89,70 @@ export function decimate(s: Samples, c: Columns, out: (number | null)[], f: (v: 
   flush();
 }
 
+/**
+ * Decimation that picks up where it left off: while a run streams in, a series' complete
+ * columns stay as they are and only its new samples are visited (a frame costs what arrived,
+ * not the whole run). Starts over when the columns, the samples or the transform change.
+ */
+export class Decimator {
+  readonly out: (number | null)[] = [];
+  private key = '';
+  private y: ArrayLike<number> | null = null;
+  private f: ((v: number) => number) | null = null;
+  private next = 0; // first sample not yet visited
+  private col = -1;
+  private lo = Infinity;
+  private hi = -Infinity;
+  private iLo = 0;
+  private iHi = 0;
+
+  update(s: Samples, c: Columns, f: (v: number) => number = (v) => v): (number | null)[] {
+    const key = `${c.x0},${c.x1},${c.n}`;
+    if (key !== this.key || s.y !== this.y || f !== this.f || s.len < this.next) this.reset(s, c, f, key);
+    const n = c.n, w = (c.x1 - c.x0) / n, out = this.out;
+    let i = this.next;
+    for (; i < s.len; i++) {
+      const t = s.t[i];
+      if (t >= c.x1) break;
+      const k = Math.min(n - 1, Math.floor((t - c.x0) / w));
+      if (k !== this.col) {
+        this.flush();
+        this.col = k;
+        this.lo = Infinity;
+        this.hi = -Infinity;
+      }
+      const v = f(s.y[i]);
+      if (!Number.isFinite(v)) continue;
+      if (v < this.lo) { this.lo = v; this.iLo = i; }
+      if (v > this.hi) { this.hi = v; this.iHi = i; }
+    }
+    this.next = i;
+    this.flush(); // the last column so far (it may still grow: flushed again next time)
+    out[2 * n + 1] = valueAt(s, c.x1 + w / 2, f);
+    return out;
+  }
+
+  private reset(s: Samples, c: Columns, f: (v: number) => number, key: string): void {
+    this.key = key;
+    this.y = s.y;
+    this.f = f;
+    this.out.length = 2 * c.n + 2;
+    this.out.fill(null);
+    this.out[0] = valueAt(s, c.x0 - (c.x1 - c.x0) / c.n / 2, f);
+    this.next = lowerBound(s.t, s.len, c.x0);
+    this.col = -1;
+    this.lo = Infinity;
+    this.hi = -Infinity;
+  }
+
+  private flush(): void {
+    if (this.col < 0 || this.lo > this.hi) return;
+    const first = this.iLo <= this.iHi;
+    this.out[2 * this.col + 1] = first ? this.lo : this.hi;
+    this.out[2 * this.col + 2] = first ? this.hi : this.lo;
+  }
+}
+
 /** Smallest and largest finite value in `vs` (null when none). */
 export function extent(vs: ArrayLike<number | null>, into: [number, number] | null = null): [number, number] | null {
   let r = into;

@@ -2,7 +2,9 @@
 // for the run on screen (filling as it streams in) and a faint ghost run (pinned, or the
 // previous run while a new one comes in). Time plots share one time span (zoom, pan) and one
 // cursor time, which the x–y dots and the top view follow too. While a run streams, only the
-// plots on screen redraw, at most every STREAM_MS; when it finishes, all of them.
+// plots on screen redraw: its first samples at once, then at most every `streamMs` (short
+// while a slider moves, longer for a committed edit, whose end comes soon: every frame costs
+// the workers CPU on a small machine); when it finishes, all of them.
 import 'uplot/dist/uPlot.min.css';
 import { h } from '../../shared/dom';
 import { theme } from '../../shared/format';
@@ -15,7 +17,6 @@ import { attachTimeGestures, attachXYGestures } from './zoom';
 
 export type { PlotLoop, PlotRun } from './specs';
 
-const STREAM_MS = 45;
 
 export class Plots {
   readonly time = new Map<string, TimeChart>();
@@ -34,6 +35,9 @@ export class Plots {
   private frame = 0;
   private timer = 0;
   private lastDraw = 0;
+  private streamMs = 60;
+  private firstOfRun = false;
+  private runShownAt = 0;
   private resize = new ResizeObserver((entries) => {
     for (const e of entries) {
       const name = (e.target as HTMLElement).dataset.chart;
@@ -61,7 +65,16 @@ export class Plots {
   }
 
   /** The run to show (null: none yet) and how; `streaming`: more samples are coming. */
-  show(current: PlotRun | null, ghost: PlotRun | null, log: boolean, logEst: boolean, streaming: boolean): void {
+  /**
+   * `streamMs`: while streaming, redraw at most this often; `firstAtOnce`: draw a new run's
+   * first samples at the next frame (while a slider moves), or wait `streamMs` for them too.
+   */
+  show(current: PlotRun | null, ghost: PlotRun | null, log: boolean, logEst: boolean, streaming: boolean, streamMs = 60, firstAtOnce = true): void {
+    if (current !== this.current) {
+      this.firstOfRun = firstAtOnce;
+      this.runShownAt = performance.now();
+    }
+    this.streamMs = streamMs;
     this.current = current;
     this.ghost = ghost;
     this.log = log;
@@ -186,8 +199,16 @@ export class Plots {
   }
 
   private schedule(): void {
-    if (this.frame || this.timer) return;
-    const wait = this.lastDraw ? STREAM_MS - (performance.now() - this.lastDraw) : 0;
+    if (this.frame) return;
+    // A new run's first samples are drawn at the next frame, whatever the throttle.
+    if (this.timer && this.firstOfRun && this.hasSamples()) {
+      clearTimeout(this.timer);
+      this.timer = 0;
+    }
+    if (this.timer) return;
+    const first = this.firstOfRun && this.hasSamples();
+    const since = Math.max(this.lastDraw, this.runShownAt);
+    const wait = first || !since ? 0 : this.streamMs - (performance.now() - since);
     const go = () => {
       this.timer = 0;
       this.frame = requestAnimationFrame(() => {
@@ -200,8 +221,13 @@ export class Plots {
   }
 
   /** Draws the dirty plots: all of them (`all`), or those on screen. */
+  private hasSamples(): boolean {
+    return !!this.current?.loops.some((l) => l.data.length > 0);
+  }
+
   drawNow(all: boolean): void {
     this.lastDraw = performance.now();
+    if (this.hasSamples()) this.firstOfRun = false;
     const x = this.shownSpan();
     const cur = this.current, ghost = this.ghost;
     let drew = 0;

@@ -10,9 +10,15 @@ import type { Samples } from './decimate';
 export interface PlotLoop {
   id: string;
   style: LoopStyle;
-  /** Samples 0 .. data.length are valid (a run in flight fills them as it goes). */
+  /** Whether the loop has an observer (so an estimation error to plot). */
+  observer: boolean;
+  /** Samples 0 .. data.length are valid (a run in flight fills them as it goes; before its
+   * first samples arrive the loop has no channels at all). */
   data: LoopData;
 }
+
+/** A loop whose samples have not arrived yet. */
+export const noData = (id: string): LoopData => ({ id, names: [], units: [], channels: [], length: 0, total: 0 });
 
 /** A run as the plots see it (the one in flight, the last finished, or a pinned one). */
 export interface PlotRun {
@@ -48,7 +54,12 @@ export const col = (d: LoopData, name: string): Float64Array | undefined => {
   return i < 0 ? undefined : d.channels[i];
 };
 
+const EMPTY: Samples = { t: new Float64Array(0), y: new Float64Array(0), len: 0 };
+
+// A loop still waiting for its first samples gets an empty series, so the plots keep the same
+// series from a run's start to its end (and uPlot is not rebuilt as the loops come in).
 const samples = (d: LoopData, name: string): Samples | null => {
+  if (d.names.length === 0) return EMPTY;
   const t = col(d, 't'), y = col(d, name);
   return t && y ? { t, y, len: d.length } : null;
 };
@@ -56,6 +67,7 @@ const samples = (d: LoopData, name: string): Samples | null => {
 // τ_d − τ̂_d per loop and DOF, filled up to the samples received (a run in flight grows).
 const estCache = new WeakMap<LoopData, Map<string, { e: Float64Array; filled: number }>>();
 function estError(d: LoopData, k: string): Samples | null {
+  if (d.names.length === 0) return EMPTY;
   const t = col(d, 't'), td = col(d, `taud_${k}`), th = col(d, `taudhat_${k}`);
   if (!t || !td || !th) return null;
   let m = estCache.get(d);
@@ -68,8 +80,10 @@ function estError(d: LoopData, k: string): Samples | null {
 }
 
 const logAbs = (v: number): number => (Number.isFinite(v) ? Math.max(Math.abs(v), LOG_FLOOR) : NaN);
-/** The transform a chart applies before drawing (|e| with a floor on log plots). */
-export const transformOf = (spec: ChartSpec): ((v: number) => number) => (spec.log ? logAbs : (v: number) => v);
+// The transform a chart applies before drawing (|e| with a floor on log plots).
+const identity = (v: number): number => v;
+/** The transform a chart applies before drawing; the same function each time (decimation caches on it). */
+export const transformOf = (spec: ChartSpec): ((v: number) => number) => (spec.log ? logAbs : identity);
 
 export const REF_STYLE = { color: '#444444', dash: [6, 4] };
 
@@ -84,9 +98,10 @@ const POSE = [
   { ch: 'psi', ref: 'psi_d', err: 'e_psi', sym: 'ψ', unit: 'rad' },
 ];
 
-function perLoop(run: PlotRun, ghost: boolean, source: (d: LoopData) => Samples | null): SeriesDef[] {
+function perLoop(run: PlotRun, ghost: boolean, source: (d: LoopData) => Samples | null, observersOnly = false): SeriesDef[] {
   const out: SeriesDef[] = [];
   for (const l of run.loops) {
+    if (observersOnly && !l.observer) continue;
     const s = source(l.data);
     if (s) out.push({ label: ghost ? `${l.id} (ghost)` : l.id, color: l.style.color, dash: l.style.dash, width: ghost ? 1.25 : 1.75, loop: l.id, ghost, source: s });
   }
@@ -111,7 +126,7 @@ export function chartSpecs(log: boolean, logEst: boolean, refColor: string, hasO
       out.push({
         name: `est-${d.k}`, panel: 'estimation', title: `${d.name} estimation error`,
         yLabel: logEst ? `|τ_d − τ̂_d| ${d.name} (${d.unit}, log)` : `τ_d − τ̂_d ${d.name} (${d.unit})`, unit: d.unit, log: logEst,
-        series: (run, ghost) => perLoop(run, ghost, (l) => estError(l, d.k)),
+        series: (run, ghost) => perLoop(run, ghost, (l) => estError(l, d.k), true),
       });
     }
   }
@@ -132,7 +147,7 @@ export function chartSpecs(log: boolean, logEst: boolean, refColor: string, hasO
 }
 
 /** Whether any loop of the run has an observer (so the estimation panel has plots). */
-export const anyObserver = (run: PlotRun | null): boolean => !!run?.loops.some((l) => col(l.data, 'taudhat_u'));
+export const anyObserver = (run: PlotRun | null): boolean => !!run?.loops.some((l) => l.observer);
 
 /** "solid", "dashed", "dotted", "dash-dot" — how a dash pattern reads, for labels. */
 export function dashName(dash: number[]): string {

@@ -5,7 +5,7 @@
 import uPlot from 'uplot';
 import { fmt, theme } from '../../shared/format';
 import { LOG_FLOOR, MARKERS, axisSize, decadesOnly, logTicks } from './axes';
-import { columnXs, decimate, extent, valueAt } from './decimate';
+import { Decimator, columnXs, extent, valueAt } from './decimate';
 import { transformOf, type ChartSpec, type SeriesDef } from './specs';
 
 export interface ChartEnv {
@@ -22,7 +22,16 @@ const GHOST_ALPHA = 0.38;
 
 export class TimeChart {
   u: uPlot | null = null;
+  /** Every series drawn, the ghost's after the run's (readouts and exports use them all). */
   defs: SeriesDef[] = [];
+  private main: SeriesDef[] = [];
+  private ghosts: SeriesDef[] = [];
+  private xs: Float64Array = new Float64Array(0);
+  private ys: (number | null)[][] = [];
+  private ghostYs: (number | null)[][] = [];
+  private dec: Decimator[] = [];
+  private ghostDec: Decimator[] = [];
+  private xsKey = '';
   /** The y range set by zooming this plot, or null (fit the data). */
   yZoom: [number, number] | null = null;
   /** The y range drawn last. */
@@ -36,30 +45,85 @@ export class TimeChart {
     return transformOf(this.spec);
   }
 
-  /** Draws `defs` over the time span `x`; rebuilds the uPlot only when the series change. */
+  /**
+   * Draws `defs` over the time span `x`. The run's series are uPlot's (rebuilt only when they
+   * change: a run keeps its series from start to end); a ghost run is painted under them in
+   * uPlot's drawClear hook, on the same columns, so it never changes the chart's series.
+   */
   draw(defs: SeriesDef[], x: [number, number]): void {
     this.defs = defs;
-    const key = JSON.stringify([defs.map((d) => [d.label, d.color, d.dash, d.width, d.ghost]), this.spec.log, this.spec.yLabel, theme().dark]);
+    this.main = defs.filter((d) => !d.ghost);
+    this.ghosts = defs.filter((d) => d.ghost);
+    const key = JSON.stringify([this.main.map((d) => [d.label, d.color, d.dash, d.width]), this.spec.log, this.spec.yLabel, theme().dark]);
     if (!this.u || key !== this.key) this.build(key);
     const u = this.u!;
     const cols = { x0: x[0], x1: x[1] > x[0] ? x[1] : x[0] + 1, n: Math.max(16, Math.round(u.bbox.width || this.host.clientWidth)) };
-    const xs = columnXs(cols);
-    const ys = defs.map((d) => {
-      const out: (number | null)[] = [];
-      decimate(d.source, cols, out, this.f);
-      return out;
-    });
-    const y = this.yZoom ?? this.autoRange(ys);
+    const xsKey = `${cols.x0},${cols.x1},${cols.n}`;
+    if (xsKey !== this.xsKey) {
+      this.xs = columnXs(cols);
+      this.xsKey = xsKey;
+    }
+    const f = this.f;
+    const fill = (list: SeriesDef[], decs: Decimator[], bufs: (number | null)[][]) => {
+      decs.length = bufs.length = list.length;
+      list.forEach((d, k) => (bufs[k] = (decs[k] ??= new Decimator()).update(d.source, cols, f)));
+      return bufs;
+    };
+    const ys = fill(this.main, this.dec, this.ys);
+    fill(this.ghosts, this.ghostDec, this.ghostYs);
+    const y = this.yZoom ?? this.autoRange([...ys, ...this.ghostYs]);
     this.shownY = y;
     u.batch(() => {
-      u.setData([xs, ...ys] as unknown as uPlot.AlignedData, false);
+      u.setData([this.xs, ...ys] as unknown as uPlot.AlignedData, false);
       u.setScale('x', { min: cols.x0, max: cols.x1 });
       u.setScale('y', { min: y[0], max: y[1] });
     });
     this.host.dataset.xRange = `${cols.x0},${cols.x1}`; // the visible time span, for tests and readers
     this.host.dataset.yRange = `${y[0]},${y[1]}`;
+    this.host.dataset.ghosts = String(this.ghosts.length);
     const t = this.env.cursorTime();
     if (t !== null) this.showCursor(t);
+  }
+
+  // The ghost run: faint lines under the run's own, clipped to the plotting area.
+  private paintGhosts(u: uPlot): void {
+    if (!Number.isFinite(u.scales.x.min ?? NaN)) return;
+    if (this.ghosts.length === 0) return;
+    const ctx = u.ctx;
+    const dpr = devicePixelRatio || 1;
+    const { left, top, width, height } = u.bbox;
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(left, top, width, height);
+    ctx.clip();
+    ctx.globalAlpha = GHOST_ALPHA;
+    ctx.lineJoin = 'round';
+    // Value → canvas pixel by hand (valToPos per point is slow): linear in t, linear or log in y.
+    const sx = u.scales.x, sy = u.scales.y;
+    const x0 = sx.min ?? 0, x1 = sx.max ?? 1;
+    const log = this.spec.log;
+    const ty = (v: number) => (log ? Math.log10(v) : v);
+    const y0 = ty(sy.min ?? 0), y1 = ty(sy.max ?? 1);
+    const X = (v: number) => left + ((v - x0) / (x1 - x0)) * width;
+    const Y = (v: number) => top + height - ((ty(v) - y0) / (y1 - y0)) * height;
+    this.ghosts.forEach((d, k) => {
+      const ys = this.ghostYs[k] ?? [];
+      ctx.strokeStyle = d.color;
+      ctx.lineWidth = d.width * dpr;
+      ctx.setLineDash(d.dash.map((v) => v * dpr));
+      ctx.beginPath();
+      let pen = false;
+      for (let i = 0; i < ys.length; i++) {
+        const v = ys[i];
+        if (v === null) continue; // the line spans columns without a sample, as the run's do
+        const px = X(this.xs[i]), py = Y(v);
+        if (pen) ctx.lineTo(px, py);
+        else ctx.moveTo(px, py);
+        pen = true;
+      }
+      ctx.stroke();
+    });
+    ctx.restore();
   }
 
   /** The y range that fits the decimated values (and stays put while they are all equal). */
@@ -116,6 +180,7 @@ export class TimeChart {
     const th = theme();
     const spec = this.spec;
     const axis = { stroke: th.fg, grid: { stroke: th.grid, width: 1 }, ticks: { stroke: th.grid, width: 1 } };
+    // Legend values of the run's k-th series (defs put the run's series first).
     const valueText = (k: number) => {
       const t = this.env.cursorTime();
       const v = t === null ? null : this.valueAt(k, t);
@@ -140,12 +205,13 @@ export class TimeChart {
       ],
       series: [
         { label: 't (s)', value: () => { const t = this.env.cursorTime(); return t === null ? '—' : `${fmt(t)} s`; } },
-        ...this.defs.map((s, k) => ({
-          label: s.label, stroke: s.color, width: s.width, dash: s.dash, spanGaps: true, alpha: s.ghost ? GHOST_ALPHA : 1,
+        ...this.main.map((s, k) => ({
+          label: s.label, stroke: s.color, width: s.width, dash: s.dash, spanGaps: true,
           points: { show: false }, value: () => valueText(k),
         })),
       ],
       hooks: {
+        drawClear: [(u) => this.paintGhosts(u)],
         setCursor: [(u) => {
           if (this.silent) return;
           const left = u.cursor.left ?? -1;
@@ -153,6 +219,6 @@ export class TimeChart {
         }],
       },
     };
-    this.u = new uPlot(opts, [new Float64Array(0), ...this.defs.map(() => [])] as unknown as uPlot.AlignedData, this.host);
+    this.u = new uPlot(opts, [new Float64Array(0), ...this.main.map(() => [])] as unknown as uPlot.AlignedData, this.host);
   }
 }

@@ -28,16 +28,24 @@ export interface XYHit { s: XYSeries; i: number }
 
 const GHOST_ALPHA = 0.38;
 
-/** The x–y series of a run: the reference (from its first loop) and each loop's path. */
+const NONE = new Float64Array(0);
+
+/**
+ * The x–y series of a run: the reference (from its first loop) and each loop's path. A loop
+ * still waiting for its first samples has an empty path, so a run keeps its series throughout.
+ */
 export function xySeries(run: PlotRun | null, ghost: boolean, refColor: string): XYSeries[] {
   const out: XYSeries[] = [];
   if (!run) return out;
+  const chans = (d: PlotRun['loops'][number]['data'], names: string[]) =>
+    d.names.length === 0 ? names.map(() => NONE) : names.map((n) => col(d, n));
   const first = run.loops[0]?.data;
-  const t0 = first && col(first, 't');
-  const xd = first && col(first, 'x_d'), yd = first && col(first, 'y_d');
-  if (!ghost && t0 && xd && yd) out.push({ label: 'reference', color: refColor, dash: [6, 4], width: 1.5, ghost, loop: null, t: t0, x: xd, y: yd, len: first.length });
+  if (!ghost && first) {
+    const [t, x, y] = chans(first, ['t', 'x_d', 'y_d']);
+    if (t && x && y) out.push({ label: 'reference', color: refColor, dash: [6, 4], width: 1.5, ghost, loop: null, t, x, y, len: first.length });
+  }
   for (const l of run.loops) {
-    const t = col(l.data, 't'), x = col(l.data, 'x'), y = col(l.data, 'y');
+    const [t, x, y] = chans(l.data, ['t', 'x', 'y']);
     if (t && x && y) out.push({ label: ghost ? `${l.id} (ghost)` : l.id, color: l.style.color, dash: l.style.dash, width: ghost ? 1.25 : 1.75, ghost, loop: l.id, t, x, y, len: l.data.length });
   }
   return out;
@@ -78,7 +86,9 @@ export function fitView(series: XYSeries[]): XYView {
 
 export class XYChart {
   u: uPlot | null = null;
+  /** Every series drawn (the ghost's too), and the run's own (uPlot's series). */
   series: XYSeries[] = [];
+  private main: XYSeries[] = [];
   /** The zoomed view, or null (fit the data). */
   zoom: XYView | null = null;
   fit: XYView = { cx: 0, cy: 0, half: 1 };
@@ -94,18 +104,51 @@ export class XYChart {
     return this.zoom ?? this.fit;
   }
 
+  /** The run's paths are uPlot's series; a ghost run's are painted under them (drawClear). */
   draw(series: XYSeries[]): void {
-    if (series.length === 0 && !this.u) return; // nothing to draw yet (uPlot's 2-D mode needs a series)
+    const main = series.filter((s) => !s.ghost);
+    if (main.length === 0 && !this.u) return; // nothing to draw yet (uPlot's 2-D mode needs a series)
     this.series = series;
-    const key = JSON.stringify([series.map((s) => [s.label, s.color, s.dash, s.width, s.ghost]), theme().dark]);
+    this.main = main;
+    const key = JSON.stringify([main.map((s) => [s.label, s.color, s.dash, s.width]), theme().dark]);
     if (!this.u || key !== this.key) this.build(key);
-    this.fit = fitView(series.filter((s) => !s.ghost).length ? series.filter((s) => !s.ghost) : series);
-    const data = [null, ...series.map((s) => [s.x.subarray(0, s.len), s.y.subarray(0, s.len)])] as unknown as uPlot.AlignedData;
+    this.fit = fitView(main.some((s) => s.len > 0) ? main : series);
+    const data = [null, ...main.map((s) => [s.x.subarray(0, s.len), s.y.subarray(0, s.len)])] as unknown as uPlot.AlignedData;
     const u = this.u!;
     u.setData(data, false);
     this.equalize();
     const v = this.view;
     this.host.dataset.view = `${v.cx},${v.cy},${v.half}`;
+    this.host.dataset.ghosts = String(series.length - main.length);
+  }
+
+  private paintGhosts(u: uPlot): void {
+    const ghosts = this.series.filter((s) => s.ghost);
+    if (ghosts.length === 0) return;
+    const ctx = u.ctx;
+    const dpr = devicePixelRatio || 1;
+    const { left, top, width, height } = u.bbox;
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(left, top, width, height);
+    ctx.clip();
+    ctx.globalAlpha = GHOST_ALPHA;
+    for (const s of ghosts) {
+      ctx.strokeStyle = s.color;
+      ctx.lineWidth = s.width * dpr;
+      ctx.setLineDash(s.dash.map((v) => v * dpr));
+      ctx.beginPath();
+      let pen = false, lx = NaN, ly = NaN;
+      for (let i = 0; i < s.len; i++) {
+        if (!Number.isFinite(s.x[i]) || !Number.isFinite(s.y[i])) { pen = false; continue; }
+        const px = u.valToPos(s.x[i], 'x', true), py = u.valToPos(s.y[i], 'y', true);
+        if (pen && Math.abs(px - lx) < 0.5 && Math.abs(py - ly) < 0.5 && i < s.len - 1) continue;
+        if (pen) ctx.lineTo(px, py); else ctx.moveTo(px, py);
+        pen = true; lx = px; ly = py;
+      }
+      ctx.stroke();
+    }
+    ctx.restore();
   }
 
   /** Sets the spans so one metre is as long on both axes. Changing them can change the tick
@@ -235,13 +278,14 @@ export class XYChart {
       ],
       series: [
         {},
-        ...this.series.map((s) => ({
-          label: s.label, stroke: s.color, width: s.width, dash: s.dash, alpha: s.ghost ? GHOST_ALPHA : 1,
+        ...this.main.map((s) => ({
+          label: s.label, stroke: s.color, width: s.width, dash: s.dash,
           facets: [{ scale: 'x', auto: false }, { scale: 'y', auto: false }],
           paths: xyPath, points: { show: false },
         })),
       ],
       hooks: {
+        drawClear: [(u) => this.paintGhosts(u)],
         draw: [(u) => {
           this.drawMarkers(u);
           this.settle();
@@ -250,6 +294,6 @@ export class XYChart {
         setSize: [() => this.settle()],
       },
     };
-    this.u = new uPlot(opts, [null, ...this.series.map(() => [new Float64Array(0), new Float64Array(0)])] as unknown as uPlot.AlignedData, this.host);
+    this.u = new uPlot(opts, [null, ...this.main.map(() => [new Float64Array(0), new Float64Array(0)])] as unknown as uPlot.AlignedData, this.host);
   }
 }
