@@ -186,6 +186,8 @@ test('the first-visit tour: four steps, dismissable, remembered; not in embeds',
   await page.waitForSelector('#tour:not([hidden])');
   assert.match(await page.textContent('#tour h2'), /^Tour 1 of 4/);
   assert.equal(await page.$$eval('.tour-target', (els) => els.length), 1);
+  const v = await axeViolations(page);
+  assert.deepEqual(v, [], `with the tour open: ${show(v)}`);
   for (let k = 2; k <= 4; k++) {
     await page.click('#tour button.primary');
     assert.match(await page.textContent('#tour h2'), new RegExp(`^Tour ${k} of 4`));
@@ -200,7 +202,7 @@ test('the first-visit tour: four steps, dismissable, remembered; not in embeds',
   await page.click('#tab-about');
   await page.click('#tour-restart');
   await page.waitForSelector('#tour:not([hidden])');
-  await page.click('#tour button[aria-label="close the tour"]');
+  await page.click('#tour button.tour-skip');
   assert.equal(await page.isVisible('#tour'), false);
   await page.evaluate(() => localStorage.removeItem('rov-sim.tour'));
   const embed = await openPage(browser.context, `${site.url}#p=case1&embed=tracking`);

@@ -37,7 +37,7 @@ export class Tour {
     clear(this.el);
     const back = h('button', { type: 'button', disabled: step === 0 }, 'Back');
     const next = h('button', { type: 'button', class: 'primary' }, step === STEPS.length - 1 ? 'Done' : 'Next');
-    const skip = h('button', { type: 'button', class: 'small', 'aria-label': 'close the tour' }, 'Skip tour');
+    const skip = h('button', { type: 'button', class: 'small tour-skip' }, 'Skip tour');
     back.addEventListener('click', () => this.show(step - 1, true));
     next.addEventListener('click', () => (step === STEPS.length - 1 ? this.end() : this.show(step + 1, true)));
     skip.addEventListener('click', () => this.end());
