@@ -56,7 +56,7 @@ try {
   await input.evaluate((el) => {
     for (let d = el.closest('details'); d; d = d.parentElement?.closest('details')) d.open = true;
   });
-  const outside = [], inPage = [], core = [], worker = [];
+  const outside = [], inPage = [], core = [], worker = [], firstChunk = [], resultAt = [], result = [];
   for (let k = 0; k < RUNS + 1; k++) {
     const before = await currentRun(page);
     const start = Date.now();
@@ -70,6 +70,9 @@ try {
     inPage.push(Number(ds.latencyMs));
     core.push(Number(ds.coreMs));
     worker.push(Number(ds.workerMs));
+    firstChunk.push(Number(ds.firstChunkMs));
+    resultAt.push(Number(ds.resultAtMs));
+    result.push(Number(ds.resultMs));
   }
   const runWorkers = await page.getAttribute('#status', 'data-workers');
   console.log(`committed edit (fill + Enter) → every panel redrawn, Case 1, 3 loops × 100 000 RK4 steps on ${runWorkers} worker(s), ${RUNS} edits`);
@@ -77,6 +80,9 @@ try {
   console.log(`  in the page (edit event → frame after the last panel drew):         ${stat(inPage)}`);
   console.log(`  of which stepping in the wasm core (slowest worker):               ${stat(core)}`);
   console.log(`  of which a worker, config in → last samples posted (slowest):      ${stat(worker)}`);
+  console.log(`  in the page: edit → first samples in:                              ${stat(firstChunk)}`);
+  console.log(`  in the page: edit → last worker done:                              ${stat(resultAt)}`);
+  console.log(`  in the page: drawing every panel and the tables (main thread):     ${stat(result)}`);
   console.log('');
 
   // ---- 2. dragging a slider

@@ -14,11 +14,13 @@ export type ToWorker =
   /** The compiled wasm core (first message): the worker instantiates it. */
   | { type: 'core'; module: WebAssembly.Module }
   /**
-   * Run loops `loops` (indices into `config.loops`) of `config`. Every worker validates the
-   * whole config first (a config is valid or not as a whole); the one with `report` posts the
-   * report. A newer `run` or `cancel` stops the run in flight at its next chunk.
+   * Run loops `loops` (indices into `config.loops`) of `config` (the core validates them as it
+   * builds them). The worker with `report` also posts the whole config's report — after its
+   * loops are done, or at once when they cannot be built. A newer `run` stops the run in
+   * flight at its next chunk.
    */
   | { type: 'run'; gen: number; config: Scenario; loops: number[]; report: boolean }
+  /** Stops every run numbered `gen` or lower. */
   | { type: 'cancel'; gen: number }
   | { type: 'claims'; case: 1 | 2; reading: Compensation };
 

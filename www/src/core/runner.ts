@@ -51,6 +51,9 @@ export class Runner {
   private booted = false;
   private claimsCache = new Map<string, ClaimsReport>();
   private claimsAsked = new Set<string>();
+  private reporting = true;
+  /** A worker could not build its loops: said unless the report explains it. */
+  private heldError: string | null = null;
 
   constructor(private on: RunnerEvents) {
     this.grow(Math.min(3, coresAvailable()));
@@ -60,18 +63,27 @@ export class Runner {
     return this.gen;
   }
 
-  /** Starts a run of `config`; work in flight stops at its next chunk. Returns its number. */
-  run(config: Scenario): number {
+  /**
+   * Starts a run of `config`; work in flight stops at its next chunk. Returns its number.
+   * `report`: also have the whole config validated (the page's messages beside the fields,
+   * eq 26): for committed edits and typing, not while a slider moves.
+   */
+  run(config: Scenario, report = true): number {
     this.gen += 1;
     this.live?.recycle();
+    this.heldError = null;
     const loops = Array.isArray(config?.loops) ? config.loops : [];
     this.grow(Math.min(coresAvailable(), Math.max(1, loops.length)));
     const groups = partition(loops, this.workers.length);
-    this.live = new LiveRun(this.gen, loops.length, groups.filter((g) => g.length > 0).length, config.integrator?.t_end ?? 0);
+    const used = groups.filter((g) => g.length > 0).length;
+    this.live = new LiveRun(this.gen, loops.length, used, config.integrator?.t_end ?? 0);
+    this.reporting = report;
+    // The report comes after a worker's own loops: from the one expected to finish first.
+    const reporter = Math.max(0, used - 1);
     this.workers.forEach((w, k) => {
       const g = groups[k];
-      if (g || k === 0) this.post(w, { type: 'run', gen: this.gen, config, loops: g ?? [], report: k === 0 });
-      else this.post(w, { type: 'cancel', gen: this.gen });
+      if (g || k === reporter) this.post(w, { type: 'run', gen: this.gen, config, loops: g ?? [], report: report && k === reporter });
+      else this.post(w, { type: 'cancel', gen: this.gen - 1 });
     });
     return this.gen;
   }
@@ -141,7 +153,11 @@ export class Runner {
         }
         break;
       case 'validated':
-        if (m.gen === this.gen) this.on.validated(m);
+        if (m.gen !== this.gen) break;
+        if (m.report.errors.length > 0) this.stop();
+        else if (this.heldError) this.fail(this.heldError);
+        this.heldError = null;
+        this.on.validated(m);
         break;
       case 'chunk':
         this.chunk(m);
@@ -161,11 +177,26 @@ export class Runner {
           else this.on.error(m.message, false);
         }
         else if (m.gen === this.gen) {
-          this.cancel();
-          this.on.error(m.message, true);
+          // Wait for the report when one is coming: it names every bad field.
+          if (this.reporting) {
+            this.heldError = m.message;
+            this.stop();
+          } else this.fail(m.message);
         }
         break;
     }
+  }
+
+  /** Stops the run in flight without a new number (its report may still come). */
+  private stop(): void {
+    this.live?.recycle();
+    this.live = null;
+    for (const w of this.workers) this.post(w, { type: 'cancel', gen: this.gen });
+  }
+
+  private fail(message: string): void {
+    this.stop();
+    this.on.error(message, true);
   }
 
   private chunk(m: Chunk): void {

@@ -25,6 +25,7 @@ const scope = self as unknown as {
 const post = (m: FromWorker, transfer: Transferable[] = []): void => scope.postMessage(m, transfer);
 
 let latest = 0; // generation of the newest run (or cancel) asked for
+let stopped = 0; // runs up to this generation are stopped (cancel)
 let busy = false; // a run is stepping
 let stepsPerChunk = 2000; // adapted to CHUNK_MS as runs go
 const claimsQueue: { case: 1 | 2; reading: 'literal' | 'active' }[] = [];
@@ -60,23 +61,29 @@ function stabilityOf(config: Scenario): StabilityEntry[] {
 
 interface Job { gen: number; config: Scenario; loops: number[]; report: boolean }
 
+// The whole config's report (every error and warning, eq 26 per loop), for the worker asked.
+function report(job: Job): void {
+  let r;
+  try {
+    r = validate(job.config);
+  } catch (e) {
+    r = { errors: [{ path: '', message: message(e) }], warnings: [] };
+  }
+  post({ type: 'validated', gen: job.gen, report: r, stability: stabilityOf(job.config) });
+}
+
 async function run(job: Job): Promise<void> {
   const { gen, config } = job;
   const started = performance.now();
-  let report;
-  try {
-    report = validate(config);
-  } catch (e) {
-    report = { errors: [{ path: '', message: message(e) }], warnings: [] };
-  }
-  if (job.report) post({ type: 'validated', gen, report, stability: stabilityOf(config) });
-  if (report.errors.length > 0 || job.loops.length === 0) return;
-
+  // `new Simulation` validates what this worker runs; the whole config's report (which only
+  // the page's messages need) comes after the stepping, so it delays no samples.
   let sim: Simulation;
   try {
+    if (job.loops.length === 0) throw new Error('no loops to run here');
     sim = new Simulation({ ...config, loops: job.loops.map((i) => config.loops[i]) });
   } catch (e) {
-    post({ type: 'error', gen, message: message(e) });
+    if (job.report) report(job);
+    else if (job.loops.length > 0) post({ type: 'error', gen, message: message(e) });
     return;
   }
   try {
@@ -110,11 +117,15 @@ async function run(job: Job): Promise<void> {
       stepsPerChunk = Math.round(Math.min(MAX_STEPS, Math.max(MIN_STEPS, (steps * CHUNK_MS) / Math.max(0.05, ms))));
       steps = stepsPerChunk;
       await yieldToEvents();
-      if (gen !== latest) {
+      if (gen !== latest || gen <= stopped) {
+        // Stopped but still the newest run (another worker's loops could not be built): the
+        // page waits for this report to say why.
+        if (gen === latest && job.report) report(job);
         post({ type: 'cancelled', gen });
         return;
       }
     }
+    if (job.report) report(job);
     post({
       type: 'done', gen, loops: job.loops, metrics: sim.metrics(), status: sim.loopStatus(), scenario,
       elapsedMs: sim.elapsedMs, wallMs: performance.now() - started,
@@ -180,10 +191,11 @@ scope.onmessage = (e) => {
     return;
   }
   // Cancellation is immediate (even while booting); the work waits for the core.
-  if (msg.type === 'run' || msg.type === 'cancel') latest = Math.max(latest, msg.gen);
+  if (msg.type === 'run') latest = Math.max(latest, msg.gen);
+  if (msg.type === 'cancel') stopped = Math.max(stopped, msg.gen);
   void booted.then(() => {
     if (msg.type === 'run') {
-      if (msg.gen < latest) return; // superseded before it started
+      if (msg.gen < latest || msg.gen <= stopped) return; // superseded before it started
       pending = { gen: msg.gen, config: msg.config, loops: msg.loops, report: msg.report };
       void pump();
     } else if (msg.type === 'claims') {

@@ -57,6 +57,8 @@ export class Playground {
   private lastTitle = '';
   private live: PlotRun | null = null;
   private progressAt = 0;
+  /** The phase of the edit asking for a run ('live': a slider moves: no validation report). */
+  private livePhase: EditPhase = 'commit';
   private pinned: Pinned | null = null;
   private lastRunJson = '';
   private loopIndex: number[] = []; // run-config loop index → state loop index, per current run
@@ -165,8 +167,9 @@ export class Playground {
     // The edit that asked for this run (or the page's start, for the first run).
     this.runAskedAt = this.editStarted ?? (this.lastResult ? performance.now() : 0);
     this.editStarted = null;
-    const gen = this.runner.run(config);
+    const gen = this.runner.run(config, this.livePhase !== 'live');
     this.statusEl.dataset.runGen = String(gen);
+    delete this.statusEl.dataset.firstChunkMs;
     this.statusEl.dataset.askedAt = this.runAskedAt.toFixed(1);
     // The loops are known from the config: their plots are laid out now, filled as samples come.
     this.live = {
@@ -189,8 +192,10 @@ export class Playground {
     if (kind === 'structure') this.controls.render();
     clearTimeout(this.debounce);
     if (phase === 'commit') this.edits.commit();
+    this.livePhase = phase;
     if (phase === 'typing') this.debounce = window.setTimeout(() => this.requestRun(false, false), TYPING_MS);
     else this.requestRun(false, phase === 'commit');
+    this.livePhase = 'commit';
   }
 
   private stylesOf(ids: string[]): Map<string, LoopStyle> {
@@ -236,6 +241,7 @@ export class Playground {
   chunk(run: LiveRun, index: number): void {
     const live = this.live;
     if (!live || run.gen !== this.runner.current) return;
+    if (!this.statusEl.dataset.firstChunkMs) this.statusEl.dataset.firstChunkMs = (performance.now() - this.runAskedAt).toFixed(1);
     const d = run.loops[index];
     const slot = live.loops[index];
     if (d && slot && slot.data !== d) slot.data = d;
@@ -265,6 +271,7 @@ export class Playground {
     renderExports(msg.loops);
     this.showClaims();
     this.statusEl.dataset.resultMs = (performance.now() - t0).toFixed(1);
+    this.statusEl.dataset.resultAtMs = (t0 - this.runAskedAt).toFixed(1);
     // uPlot commits its drawing in a microtask; after the next frame's paint every panel is on
     // screen, and only then is the run reported finished (the tests and perf.mjs wait on it).
     requestAnimationFrame(() => setTimeout(() => {

@@ -88,6 +88,15 @@ export class Plots {
   /** More samples of the run on screen arrived. */
   grew(): void {
     for (const name of this.hosts.keys()) this.dirty.add(name);
+    // A new run's first samples are drawn right away (they show at the next frame), the rest
+    // at most every `streamMs`.
+    if (this.firstOfRun && this.hasSamples()) {
+      if (this.frame) cancelAnimationFrame(this.frame);
+      clearTimeout(this.timer);
+      this.frame = this.timer = 0;
+      this.drawNow(false);
+      return;
+    }
     this.schedule();
   }
 
