@@ -357,7 +357,8 @@ test('progress shows points, elapsed and remaining time; Cancel stops the pool; 
   });
   await p.click('#map-run');
   await p.waitForFunction(() => document.getElementById('map-progress').value >= 20, null, { timeout: 30_000, polling: 50 });
-  assert.match(await p.textContent('#map-status-text'), /^Running: \d+ of 441 points \(\d+ %\), [\d.]+ s elapsed, about [\d.]+ s left; \d+ worker\(s\)\.$/);
+  // (The estimate reads "1 min 6 s" once it passes a minute, as on a busy machine.)
+  assert.match(await p.textContent('#map-status-text'), /^Running: \d+ of 441 points \(\d+ %\), [\d.]+ s elapsed, about ([\d.]+ s|\d+ min \d+ s) left; \d+ worker\(s\)\.$/);
   assert.equal(await p.isDisabled('#map-run'), true);
   await p.click('#map-cancel');
   await p.waitForSelector('#map-status[data-state="cancelled"]');

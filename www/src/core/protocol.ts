@@ -20,6 +20,8 @@ export type ToWorker =
    * flight at its next chunk.
    */
   | { type: 'run'; gen: number; config: Scenario; loops: number[]; report: boolean }
+  /** Validate the whole config: every error and warning, eq 26 per loop (the service worker). */
+  | { type: 'report'; gen: number; config: Scenario }
   /** Stops every run numbered `gen` or lower. */
   | { type: 'cancel'; gen: number }
   | { type: 'claims'; case: 1 | 2; reading: Compensation };

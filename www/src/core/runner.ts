@@ -2,8 +2,9 @@
 // loop of the run). Each run gets a number; its loops are split over the workers so that
 // their step costs balance, the chunks they stream are assembled into full-length channel
 // buffers per loop (`LiveRun`), and answers to superseded runs are dropped. A newer run (or
-// `cancel`) stops every worker's older work at its next chunk. The claims (both paper cases,
-// ~0.5 s in one call) run in a worker of their own, cached per case + reading.
+// `cancel`) stops every worker's older work at its next chunk. One more worker, beside the
+// runs, reports on each committed config (every error and warning, eq 26) and computes the
+// claims (both paper cases, ~0.5 s in one call), cached per case + reading.
 import type { ClaimsReport, Compensation, LoopConfig, Scenario } from '../../pkg/rov_sim.js';
 import { claimsKey, type Chunk, type FromWorker, type GroupDone, type LoopData, type RunResult, type ToWorker } from './protocol';
 import { LiveRun } from './live-run';
@@ -45,7 +46,8 @@ export function partition(loops: LoopConfig[], n: number): number[][] {
 
 export class Runner {
   private workers: Worker[] = [];
-  private claimsWorker: Worker | null = null;
+  /** Reports on configs (every error, warning and eq 26) and the claims: off the runs' path. */
+  private service: Worker;
   private gen = 0;
   private live: LiveRun | null = null;
   private booted = false;
@@ -57,6 +59,7 @@ export class Runner {
 
   constructor(private on: RunnerEvents) {
     this.grow(Math.min(3, coresAvailable()));
+    this.service = this.spawn('rov-sim reports and claims', false);
   }
 
   get current(): number {
@@ -78,11 +81,11 @@ export class Runner {
     const used = groups.filter((g) => g.length > 0).length;
     this.live = new LiveRun(this.gen, loops.length, used, config.integrator?.t_end ?? 0);
     this.reporting = report;
-    // The report comes after a worker's own loops: from the one expected to finish first.
-    const reporter = Math.max(0, used - 1);
+    // The whole config's report comes from the service worker, beside the run, not before it.
+    if (report) this.post(this.service, { type: 'report', gen: this.gen, config });
     this.workers.forEach((w, k) => {
       const g = groups[k];
-      if (g || k === reporter) this.post(w, { type: 'run', gen: this.gen, config, loops: g ?? [], report: report && k === reporter });
+      if (g) this.post(w, { type: 'run', gen: this.gen, config, loops: g, report: false });
       else this.post(w, { type: 'cancel', gen: this.gen - 1 });
     });
     return this.gen;
@@ -107,8 +110,7 @@ export class Runner {
     if (hit) return hit;
     if (!this.claimsAsked.has(key)) {
       this.claimsAsked.add(key);
-      this.claimsWorker ??= this.spawn('rov-sim claims', false);
-      this.post(this.claimsWorker, { type: 'claims', case: c, reading });
+      this.post(this.service, { type: 'claims', case: c, reading });
     }
     return null;
   }

@@ -61,8 +61,8 @@ function stabilityOf(config: Scenario): StabilityEntry[] {
 
 interface Job { gen: number; config: Scenario; loops: number[]; report: boolean }
 
-// The whole config's report (every error and warning, eq 26 per loop), for the worker asked.
-function report(job: Job): void {
+// The whole config's report (every error and warning, eq 26 per loop).
+function report(job: { gen: number; config: Scenario }): void {
   let r;
   try {
     r = validate(job.config);
@@ -156,6 +156,7 @@ function drainClaims(): void {
 }
 
 let pending: Job | null = null;
+let pendingReport: { gen: number; config: Scenario } | null = null;
 
 async function pump(): Promise<void> {
   if (busy) return;
@@ -198,9 +199,17 @@ scope.onmessage = (e) => {
       if (msg.gen < latest || msg.gen <= stopped) return; // superseded before it started
       pending = { gen: msg.gen, config: msg.config, loops: msg.loops, report: msg.report };
       void pump();
+    } else if (msg.type === 'report') {
+      // Only the newest config waiting is reported on; reports go before claims.
+      pendingReport = { gen: msg.gen, config: msg.config };
+      queueMicrotask(() => {
+        const job = pendingReport;
+        pendingReport = null;
+        if (job) report(job);
+      });
     } else if (msg.type === 'claims') {
       claimsQueue.push({ case: msg.case, reading: msg.reading });
-      if (!busy) drainClaims();
+      if (!busy) setTimeout(drainClaims, 0); // after any report already queued
     }
   }, () => undefined);
 };
