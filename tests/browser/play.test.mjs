@@ -289,7 +289,10 @@ test('case 2: the claims headings name the case they ran on', async () => {
   await waitFinished(p);
   await p.waitForSelector('#claims[data-state="ready"][data-key="2:literal"]', { timeout: 30_000 });
   const headings = await p.$$eval('#claims [data-claim] h3', (els) => els.map((e) => e.textContent));
-  for (const h of headings.slice(0, 4)) assert.match(h, /Claim \d \(case 2\)/);
+  for (const h of headings.slice(0, 4)) {
+    assert.match(h, /Claim \d \(case 2\)/);
+    assert.doesNotMatch(h, /Case 1:/, 'no heading speaks of case 1 for a case-2 check');
+  }
   assert.match(await p.textContent('#claims-summary'), /case 2/);
   await p.close();
 });

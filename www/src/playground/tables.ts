@@ -181,11 +181,17 @@ export function renderClaims(root: HTMLElement, report: ClaimsReport | null, not
         ` ${ch.description} — `, h('em', {}, ch.criterion), figs));
     }
     list.append(h('li', { 'data-claim': c.number, 'data-pass': String(c.pass), class: c.pass ? 'pass' : 'fail' },
-      h('h3', { class: 'claim-h' }, h('span', { class: `badge ${c.pass ? 'pass' : 'fail'}` }, c.pass ? '✓ HOLDS' : '✗ FAILS'), ` Claim ${c.number} (${c.number === 5 ? 'case 2 against case 1' : `case ${report.case}`}): ${c.statement}`),
+      h('h3', { class: 'claim-h' }, h('span', { class: `badge ${c.pass ? 'pass' : 'fail'}` }, c.pass ? '✓ HOLDS' : '✗ FAILS'), ` Claim ${c.number} (${c.number === 5 ? 'case 2 against case 1' : `case ${report.case}`}): ${statement(c.statement)}`),
       h('details', {}, h('summary', {}, `${c.checks.length} checks, with our numbers`), checks)));
   }
   root.append(list);
 }
+
+/**
+ * The paper's wording of a claim without its leading "Case 1:" — the heading names the case
+ * the core ran it on (`ClaimsReport.case`), which is not always the paper's.
+ */
+const statement = (text: string): string => text.replace(/^Case \d:\s*/, '').replace(/^./, (c) => c.toUpperCase());
 
 /** How the claims came out: held, held in part (some checks pass), failed. */
 export function claimsTally(report: ClaimsReport): { hold: number; part: number; fail: number } {
