@@ -7,6 +7,15 @@
 //     time from each input event to the first pixels of its run (the first frame that draws
 //     samples of that run);
 //  3. what the page transfers on a cold load (response bytes, and gzip-compressed).
+//
+// On a machine others keep busy, `chrt -r 10 node tests/browser/perf.mjs --rt` runs the
+// browser at real-time round-robin priority and, with --rt, raises every browser thread but
+// the Web Workers one step above them, so the page's main and compositor threads get a core
+// when they wake, as on a quiet machine (plain round-robin would leave them waiting out the
+// workers' 100 ms time slices). The figures then say what the page does on this machine when
+// it has it to itself; they are not a measure of a loaded machine.
+import { execFileSync } from 'node:child_process';
+import { readFileSync, readdirSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 import { cpus, loadavg } from 'node:os';
 import { currentRun, launch, openPage, requirePrerequisites, startSite, waitFinished } from './helpers.mjs';
@@ -16,6 +25,56 @@ const arg = (name, dflt) => {
   return i > 0 ? Number(process.argv[i + 1]) : dflt;
 };
 const RUNS = arg('--runs', 9);
+const RT = process.argv.includes('--rt');
+
+/** Every descendant process of this one (the browser and its children). */
+function descendants(root) {
+  const kids = new Map();
+  for (const d of readdirSync('/proc')) {
+    if (!/^\d+$/.test(d)) continue;
+    try {
+      const ppid = Number(readFileSync(`/proc/${d}/stat`, 'utf8').split(') ')[1].split(' ')[1]);
+      if (!kids.has(ppid)) kids.set(ppid, []);
+      kids.get(ppid).push(Number(d));
+    } catch {
+      // gone meanwhile
+    }
+  }
+  const out = [];
+  const walk = (p) => (kids.get(p) ?? []).forEach((c) => { out.push(c); walk(c); });
+  walk(root);
+  return out;
+}
+
+/** With --rt: browser threads one real-time step above the Web Workers (see the top). */
+function raiseBrowserThreads() {
+  if (!RT) return 0;
+  let n = 0;
+  for (const pid of [process.pid, ...descendants(process.pid)]) {
+    let tids = [];
+    try {
+      tids = readdirSync(`/proc/${pid}/task`);
+    } catch {
+      continue;
+    }
+    for (const tid of tids) {
+      let name = '';
+      try {
+        name = readFileSync(`/proc/${pid}/task/${tid}/comm`, 'utf8').trim();
+      } catch {
+        continue;
+      }
+      if (/^DedicatedWorker/.test(name)) continue;
+      try {
+        execFileSync('chrt', ['-r', '-p', '11', tid], { stdio: 'ignore' });
+        n++;
+      } catch {
+        // not allowed, or gone: the figures then come from plain scheduling
+      }
+    }
+  }
+  return n;
+}
 const DRAG_MS = arg('--drag-ms', 3000);
 
 const stat = (xs, unit = 'ms') => {
@@ -46,9 +105,11 @@ try {
   const total = rows.reduce((a, r) => a + r.bytes, 0);
   const totalGz = rows.reduce((a, r) => a + r.gzip, 0);
   const workers = await page.evaluate(() => navigator.hardwareConcurrency);
+  const raised = raiseBrowserThreads();
 
   console.log(`rov-sim playground perf — headless Chromium, ${cpus()[0]?.model ?? 'cpu'} ×${cpus().length} (navigator.hardwareConcurrency ${workers}), Node ${process.version}`);
   console.log(`load average at start: ${loadavg().map((x) => x.toFixed(2)).join(', ')}`);
+  if (RT) console.log(`--rt: ${raised} browser and driver threads at real-time priority 11, the Web Workers at ${readFileSync('/proc/self/sched', 'utf8').match(/policy\s*:\s*(\d)/)?.[1] === '2' ? '10 (round-robin)' : 'their own (this script was not started under chrt -r 10)'}`);
   console.log('');
 
   // ---- 1. committed edit → every panel redrawn

@@ -57,6 +57,8 @@ export class Playground {
   private lastTitle = '';
   private live: PlotRun | null = null;
   private progressAt = 0;
+  /** No progress or frames before this long into a run (ms): a committed edit's run ends soon. */
+  private quietMs = 0;
   /** The phase of the edit asking for a run ('live': a slider moves: no validation report). */
   private livePhase: EditPhase = 'commit';
   private pinned: Pinned | null = null;
@@ -176,6 +178,8 @@ export class Playground {
       loops: config.loops.map((l, k) => ({ id: l.id, style: loopStyle(index[k] ?? k), observer: l.observer?.type !== 'none', data: noData(l.id) })),
       tEnd: Number(config.integrator?.t_end) || 0,
     };
+    this.quietMs = linkNow ? COMMIT_STREAM_MS : 0;
+    this.progressAt = 0;
     this.plots.show(this.live, this.ghost(true), this.state.log, this.state.logEst, true, linkNow ? COMMIT_STREAM_MS : LIVE_STREAM_MS, !linkNow);
     this.progress.value = 0;
     this.setStatus('running', 'Running…');
@@ -246,9 +250,10 @@ export class Playground {
     const slot = live.loops[index];
     if (d && slot && slot.data !== d) slot.data = d;
     this.plots.grew();
-    // Progress, at most every PROGRESS_MS (each write is a repaint), whatever plots are on screen.
+    // Progress, at most every PROGRESS_MS (each write is a repaint and a commit), whatever
+    // plots are on screen; for a committed edit only once its run takes a while.
     const now = performance.now();
-    if (now - this.progressAt >= PROGRESS_MS) {
+    if (now - this.progressAt >= PROGRESS_MS && now - this.runAskedAt >= this.quietMs) {
       this.progressAt = now;
       this.progress.value = run.progress();
       this.statusText.textContent = `Running… t = ${run.time().toFixed(1)} s of ${run.tEnd} s`;
