@@ -9,8 +9,8 @@
 //  3. what the page transfers on a cold load (response bytes, and gzip-compressed).
 //
 // On a machine others keep busy, `chrt -r 10 node tests/browser/perf.mjs --rt` runs the
-// browser at real-time round-robin priority and, with --rt, raises every browser thread but
-// the Web Workers one step above them, so the page's main and compositor threads get a core
+// browser at real-time round-robin priority and, with --rt, raises the threads a frame waits
+// on (main, compositor, IPC, the driver) one step above the rest, so they get a core
 // when they wake, as on a quiet machine (plain round-robin would leave them waiting out the
 // workers' 100 ms time slices). The figures then say what the page does on this machine when
 // it has it to itself; they are not a measure of a loaded machine.
@@ -64,7 +64,9 @@ function raiseBrowserThreads() {
       } catch {
         continue;
       }
-      if (/^DedicatedWorker/.test(name)) continue;
+      // The threads a frame waits on: the page's and the browser's main threads, the
+      // compositors, IPC, and this driver; everything else shares the workers' priority.
+      if (!/^(CrRendererMain|CrBrowserMain|Compositor|VizCompositorTh|Chrome_IOThread|Chrome_ChildIOT|node)$/.test(name)) continue;
       try {
         execFileSync('chrt', ['-r', '-p', '11', tid], { stdio: 'ignore' });
         n++;

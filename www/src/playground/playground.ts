@@ -57,6 +57,10 @@ export class Playground {
   private lastTitle = '';
   private live: PlotRun | null = null;
   private progressAt = 0;
+  private reportAsked = true;
+  private reportedGen = 0;
+  /** Says the run finished, once its report is in (set while the report is awaited). */
+  private finish: (() => void) | null = null;
   /** No progress or frames before this long into a run (ms): a committed edit's run ends soon. */
   private quietMs = 0;
   /** The phase of the edit asking for a run ('live': a slider moves: no validation report). */
@@ -169,7 +173,9 @@ export class Playground {
     // The edit that asked for this run (or the page's start, for the first run).
     this.runAskedAt = this.editStarted ?? (this.lastResult ? performance.now() : 0);
     this.editStarted = null;
-    const gen = this.runner.run(config, this.livePhase !== 'live');
+    this.reportAsked = this.livePhase !== 'live';
+    this.finish = null;
+    const gen = this.runner.run(config, this.reportAsked);
     this.statusEl.dataset.runGen = String(gen);
     delete this.statusEl.dataset.firstChunkMs;
     this.statusEl.dataset.askedAt = this.runAskedAt.toFixed(1);
@@ -218,6 +224,8 @@ export class Playground {
   // ---------------------------------------------------------------- the workers' answers
 
   validated(msg: FromWorker & { type: 'validated' }): void {
+    this.reportedGen = msg.gen;
+    if (msg.report.errors.length === 0) this.finish?.();
     if (msg.report.errors.length > 0 && this.fromLink) {
       // A link whose config the core refuses: say why, then show the preset.
       showAlert([
@@ -279,6 +287,14 @@ export class Playground {
     this.statusEl.dataset.resultAtMs = (t0 - this.runAskedAt).toFixed(1);
     // uPlot commits its drawing in a microtask; after the next frame's paint every panel is on
     // screen, and only then is the run reported finished (the tests and perf.mjs wait on it).
+    // The run is finished once its config's report (messages, eq 26) is in too.
+    this.finish = () => this.finished(msg);
+    if (this.reportedGen === msg.gen || !this.reportAsked) this.finish();
+  }
+
+  /** Every panel is drawn: say so on the frame after (the tests and perf.mjs wait on it). */
+  private finished(msg: RunResult): void {
+    this.finish = null;
     requestAnimationFrame(() => setTimeout(() => {
       if (this.runner.current !== msg.gen) return; // superseded while drawing
       const latency = performance.now() - this.runAskedAt;
