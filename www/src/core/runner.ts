@@ -54,6 +54,7 @@ export class Runner {
   private claimsCache = new Map<string, ClaimsReport>();
   private claimsAsked = new Set<string>();
   private reporting = true;
+  private reportFor: { gen: number; config: Scenario } | null = null;
   /** A worker could not build its loops: said unless the report explains it. */
   private heldError: string | null = null;
 
@@ -81,8 +82,11 @@ export class Runner {
     const used = groups.filter((g) => g.length > 0).length;
     this.live = new LiveRun(this.gen, loops.length, used, config.integrator?.t_end ?? 0);
     this.reporting = report;
-    // The whole config's report comes from the service worker, beside the run, not before it.
-    if (report) this.post(this.service, { type: 'report', gen: this.gen, config });
+    // The whole config's report comes from the service worker, beside the run, not before it:
+    // at once when a core is free, else when the first worker is done with its loops (the
+    // report then takes that worker's core, not a core a run needs).
+    this.reportFor = report ? { gen: this.gen, config } : null;
+    if (used < Math.min(coresAvailable(), this.workers.length) || used <= 1) this.sendReport();
     this.workers.forEach((w, k) => {
       const g = groups[k];
       if (g) this.post(w, { type: 'run', gen: this.gen, config, loops: g, report: false });
@@ -183,10 +187,17 @@ export class Runner {
           if (this.reporting) {
             this.heldError = m.message;
             this.stop();
+            this.sendReport();
           } else this.fail(m.message);
         }
         break;
     }
+  }
+
+  private sendReport(): void {
+    const r = this.reportFor;
+    this.reportFor = null;
+    if (r && r.gen === this.gen) this.post(this.service, { type: 'report', gen: r.gen, config: r.config });
   }
 
   /** Stops the run in flight without a new number (its report may still come). */
@@ -211,6 +222,7 @@ export class Runner {
   private done(m: GroupDone): void {
     const live = this.live;
     if (!live || m.gen !== live.gen) return;
+    this.sendReport();
     const result = live.groupDone(m);
     if (result) {
       this.live = null;
