@@ -6,7 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import {
-  DIST, PALETTE, canvasInk, currentRun, launch, openPage, requirePrerequisites, screenshot, shownMetrics, startSite, waitFinished,
+  DIST, PALETTE, SAVE_SCREENSHOTS, canvasInk, currentRun, launch, openPage, requirePrerequisites, screenshot, shownMetrics, startSite, waitFinished,
 } from './helpers.mjs';
 
 let site, browser, preset1;
@@ -158,6 +158,13 @@ test('the layout works at 360 px wide; screenshots of the main view and mobile',
 
   const main = await openPage(browser.context, site.url, { viewport: { width: 1400, height: 1000 } });
   await waitFinished(main);
+  if (SAVE_SCREENSHOTS) {
+    // For the README: the claims in, loop 1's controller gains open (sliders, equations).
+    await main.waitForSelector('#claims[data-state="ready"]', { timeout: 60_000 });
+    await main.evaluate(() => {
+      document.querySelector('fieldset[data-loop="0"] details.gains:last-of-type').open = true;
+    });
+  }
   await screenshot(main, 'main.png');
   const wide = await main.evaluate(() => document.documentElement.scrollWidth);
   assert.ok(wide <= 1400);
