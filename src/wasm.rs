@@ -700,3 +700,49 @@ mod tune_api {
         to_js(&crate::tune::default_gains(&s.loops[0]))
     }
 }
+
+/// Streaming, for the page's live plots: a run's new samples while it steps, all channels of a
+/// loop in one copy (one boundary crossing and one transferable buffer per chunk, instead of
+/// one `channel` call per channel).
+#[wasm_bindgen(js_class = Simulation)]
+impl WasmSimulation {
+    /// Samples recorded so far by loop `loop_id` (0 for a metrics-only simulation).
+    #[wasm_bindgen(js_name = recordedLength)]
+    pub fn recorded_length(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] loop_id: JsValue,
+    ) -> Result<f64, Throw> {
+        let loop_id = string_arg("loop id", &loop_id)?;
+        Ok(self.find(&loop_id)?.recorder().map_or(0, |r| r.len()) as f64)
+    }
+
+    /// Samples `start..recordedLength(loop_id)` of every channel of loop `loop_id`, channel after
+    /// channel in `channelNames` order, as one new `Float64Array` of
+    /// `channels × (recordedLength − start)` values (a copy: exact bits, valid after `free()`).
+    /// Concatenating the chunks of successive calls gives what `channel` returns at the end.
+    #[wasm_bindgen(js_name = channelsSince)]
+    pub fn channels_since(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] loop_id: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "number")] start: JsValue,
+    ) -> Result<js_sys::Float64Array, Throw> {
+        let loop_id = string_arg("loop id", &loop_id)?;
+        let rec = self
+            .find(&loop_id)?
+            .recorder()
+            .ok_or_else(|| error("this simulation keeps metrics only (metricsOnly): no channels"))?;
+        let len = rec.len();
+        let start = whole_arg("channelsSince: start (samples recorded so far)", &start, len as f64)? as usize;
+        let n = len - start;
+        let mut out: Vec<f64> = Vec::new();
+        out.try_reserve_exact(n * rec.names().len())
+            .map_err(|_| range_error(format!("no memory for a copy of {} samples", n * rec.names().len())))?;
+        for (_, data) in rec.channels() {
+            out.extend_from_slice(&data[start..]);
+        }
+        // SAFETY: the view lives only until the copy below returns, and nothing allocates in
+        // wasm memory (which could move it) in between.
+        let view = unsafe { js_sys::Float64Array::view(&out) };
+        rov_copy(&view).map_err(|_| range_error(format!("no memory for a copy of {} samples", out.len())))
+    }
+}

@@ -1,0 +1,215 @@
+// A simulation worker: its own wasm instance; runs the loops of a config it is given, in
+// chunks, and streams each chunk's new samples (the core's `channelsSince`, transferred).
+// Between chunks it yields to its event loop, where a newer `run` or `cancel` bumps `latest`
+// and the run in flight stops at once. A pool of these runs one config (core/runner.ts).
+import {
+  Simulation, channelUnit, checkClaims, preset, presets, stabilityConditions, validate, version,
+} from '../../pkg/rov_sim.js';
+import type { CfBsmcGains, ClaimsReport, Scenario } from '../../pkg/rov_sim.js';
+import { claimsKey, type FromWorker, type StabilityEntry, type ToWorker } from './protocol';
+import { startCore } from './wasm-init';
+
+// Chunks aim at this many ms of stepping: short enough that a newer edit cancels within a
+// frame and that the first samples reach the page within a few ms, long enough that posting
+// costs little. The first chunk of a run is short (first pixels).
+const CHUNK_MS = 10;
+const FIRST_STEPS = 400;
+const MIN_STEPS = 200;
+const MAX_STEPS = 40_000;
+
+// Worker globals typed narrowly: the project compiles against the DOM lib only.
+const scope = self as unknown as {
+  postMessage(message: FromWorker, transfer?: Transferable[]): void;
+  onmessage: ((e: MessageEvent<ToWorker>) => void) | null;
+};
+const post = (m: FromWorker, transfer: Transferable[] = []): void => scope.postMessage(m, transfer);
+
+let latest = 0; // generation of the newest run (or cancel) asked for
+let stopped = 0; // runs up to this generation are stopped (cancel)
+let busy = false; // a run is stepping
+let stepsPerChunk = 2000; // adapted to CHUNK_MS as runs go
+const claimsQueue: { case: 1 | 2; reading: 'literal' | 'active' }[] = [];
+const claimsCache = new Map<string, ClaimsReport>();
+
+// A macrotask yield that is not clamped like nested setTimeout(0) (4 ms each).
+const yieldChannel = new MessageChannel();
+let yieldResolve: (() => void) | null = null;
+yieldChannel.port1.onmessage = () => {
+  const r = yieldResolve;
+  yieldResolve = null;
+  r?.();
+};
+const yieldToEvents = (): Promise<void> =>
+  new Promise((r) => {
+    yieldResolve = r;
+    yieldChannel.port2.postMessage(0);
+  });
+
+const message = (e: unknown): string => (e instanceof Error ? e.message : String(e));
+
+function stabilityOf(config: Scenario): StabilityEntry[] {
+  const loops = Array.isArray(config?.loops) ? config.loops : [];
+  return loops.map((l) => {
+    if (!l || typeof l !== 'object' || l.controller?.type !== 'proposed') return null;
+    try {
+      return stabilityConditions(l.controller as CfBsmcGains);
+    } catch (e) {
+      return { error: message(e) };
+    }
+  });
+}
+
+interface Job { gen: number; config: Scenario; loops: number[]; report: boolean }
+
+// The whole config's report (every error and warning, eq 26 per loop).
+function report(job: { gen: number; config: Scenario }): void {
+  let r;
+  try {
+    r = validate(job.config);
+  } catch (e) {
+    r = { errors: [{ path: '', message: message(e) }], warnings: [] };
+  }
+  post({ type: 'validated', gen: job.gen, report: r, stability: stabilityOf(job.config) });
+}
+
+async function run(job: Job): Promise<void> {
+  const { gen, config } = job;
+  const started = performance.now();
+  // `new Simulation` validates what this worker runs; the whole config's report (which only
+  // the page's messages need) comes after the stepping, so it delays no samples.
+  let sim: Simulation;
+  try {
+    if (job.loops.length === 0) throw new Error('no loops to run here');
+    sim = new Simulation({ ...config, loops: job.loops.map((i) => config.loops[i]) });
+  } catch (e) {
+    if (job.report) report(job);
+    else if (job.loops.length > 0) post({ type: 'error', gen, message: message(e) });
+    return;
+  }
+  try {
+    const ids = sim.loopIds();
+    const sent = ids.map(() => 0);
+    const scenario = sim.scenario();
+    const every = Math.max(1, scenario.recorder?.every ?? 1);
+    const n = sim.totalSteps;
+    const total = Math.floor(n / every) + 1 + (n % every !== 0 ? 1 : 0);
+    const names = ids.map((id) => sim.channelNames(id));
+    const stream = (): void => {
+      ids.forEach((id, k) => {
+        const len = sim.recordedLength(id);
+        if (len === sent[k]) return;
+        const data = sim.channelsSince(id, sent[k]);
+        const first = sent[k] === 0;
+        post({
+          type: 'chunk', gen, index: job.loops[k], id, total, start: sent[k], count: len - sent[k], data, t: sim.time,
+          ...(first ? { names: names[k], units: names[k].map((c) => channelUnit(c)) } : {}),
+        }, [data.buffer]);
+        sent[k] = len;
+      });
+    };
+    let steps = FIRST_STEPS;
+    for (;;) {
+      const t0 = performance.now();
+      const state = sim.step(steps).state;
+      const ms = performance.now() - t0;
+      stream();
+      if (state !== 'running') break;
+      stepsPerChunk = Math.round(Math.min(MAX_STEPS, Math.max(MIN_STEPS, (steps * CHUNK_MS) / Math.max(0.05, ms))));
+      steps = stepsPerChunk;
+      await yieldToEvents();
+      if (gen !== latest || gen <= stopped) {
+        // Stopped but still the newest run (another worker's loops could not be built): the
+        // page waits for this report to say why.
+        if (gen === latest && job.report) report(job);
+        post({ type: 'cancelled', gen });
+        return;
+      }
+    }
+    if (job.report) report(job);
+    post({
+      type: 'done', gen, loops: job.loops, metrics: sim.metrics(), status: sim.loopStatus(), scenario,
+      elapsedMs: sim.elapsedMs, wallMs: performance.now() - started,
+    });
+  } catch (e) {
+    post({ type: 'error', gen, message: message(e) });
+  } finally {
+    sim.free();
+  }
+}
+
+// Claims run both paper cases (~0.5 s, one blocking call): only when no run is waiting.
+function drainClaims(): void {
+  while (!busy && claimsQueue.length > 0) {
+    const job = claimsQueue.shift()!;
+    const key = claimsKey(job.case, job.reading);
+    try {
+      let report = claimsCache.get(key);
+      if (!report) {
+        report = checkClaims(job.case, job.reading);
+        claimsCache.set(key, report);
+      }
+      post({ type: 'claims', key, report });
+    } catch (e) {
+      post({ type: 'error', gen: null, message: `claims: ${message(e)}` });
+    }
+  }
+}
+
+let pending: Job | null = null;
+let pendingReport: { gen: number; config: Scenario } | null = null;
+
+async function pump(): Promise<void> {
+  if (busy) return;
+  busy = true;
+  while (pending) {
+    const job = pending;
+    pending = null;
+    await run(job);
+  }
+  busy = false;
+  drainClaims();
+}
+
+let gotCore: (m: WebAssembly.Module) => void = () => undefined;
+const core = new Promise<WebAssembly.Module>((r) => (gotCore = r));
+
+async function boot(): Promise<void> {
+  await startCore(await core);
+  const all: Record<string, Scenario> = {};
+  for (const name of presets()) all[name] = preset(name);
+  post({ type: 'ready', version: version(), presets: all });
+}
+
+const booted = boot().catch((e) => {
+  post({ type: 'error', gen: null, message: `could not start the WebAssembly core: ${message(e)}` });
+  throw e;
+});
+
+scope.onmessage = (e) => {
+  const msg = e.data;
+  if (msg.type === 'core') {
+    gotCore(msg.module);
+    return;
+  }
+  // Cancellation is immediate (even while booting); the work waits for the core.
+  if (msg.type === 'run') latest = Math.max(latest, msg.gen);
+  if (msg.type === 'cancel') stopped = Math.max(stopped, msg.gen);
+  void booted.then(() => {
+    if (msg.type === 'run') {
+      if (msg.gen < latest || msg.gen <= stopped) return; // superseded before it started
+      pending = { gen: msg.gen, config: msg.config, loops: msg.loops, report: msg.report };
+      void pump();
+    } else if (msg.type === 'report') {
+      // Only the newest config waiting is reported on; reports go before claims.
+      pendingReport = { gen: msg.gen, config: msg.config };
+      queueMicrotask(() => {
+        const job = pendingReport;
+        pendingReport = null;
+        if (job) report(job);
+      });
+    } else if (msg.type === 'claims') {
+      claimsQueue.push({ case: msg.case, reading: msg.reading });
+      if (!busy) setTimeout(drainClaims, 0); // after any report already queued
+    }
+  }, () => undefined);
+};

@@ -1,0 +1,364 @@
+// The Playground view: the parameter form, the run of the current configuration on the worker
+// pool (streamed into the plots as it goes, the previous run faint behind it), and what a
+// finished run shows (plots, top view, metrics with their change against a pinned run,
+// claims, stability, legend, downloads). Every number comes from the core through core/.
+import type { Compensation, LoopMetrics, Scenario } from '../../pkg/rov_sim.js';
+import type { FromWorker, RunResult, StabilityEntry } from '../core/protocol';
+import type { LiveRun } from '../core/live-run';
+import type { Runner } from '../core/runner';
+import { showAlert } from '../shared/alert';
+import { PRESET_LABELS } from '../shared/describe';
+import { byId } from '../shared/dom';
+import { downloadJson } from '../shared/export';
+import { loopStyle, onThemeChange, type LoopStyle } from '../shared/format';
+import { clone } from '../shared/paths';
+import type { Panel } from '../shared/share';
+import { Animation } from './animation';
+import { Controls, type AppState, type EditKind, type EditPhase } from './controls/form';
+import { EditTools } from './edit-tools';
+import type { Snapshot } from './history';
+import { wireExports } from './plot-exports';
+import { Plots, type PlotLoop, type PlotRun } from './plots/plots';
+import { noData } from './plots/specs';
+import { renderExports, renderLegend, showClaims } from './results';
+import { renderMetrics, renderStability } from './tables';
+
+const TYPING_MS = 150;
+// While a run streams in, the plots redraw at most this often (ms). While a slider moves: its
+// first samples at once, then every 60 ms. After a committed edit (Enter, release), whose run
+// ends soon: only if it takes longer than 250 ms — on a small machine every frame's commit
+// waits for the compositor, which competes with the workers for the cores.
+const LIVE_STREAM_MS = 60;
+const COMMIT_STREAM_MS = 250;
+const PROGRESS_MS = 100;
+
+export interface PlaygroundHost {
+  /** The configuration changed: rewrite the link (`now`: at once, else soon), tell other views. */
+  changed(now: boolean): void;
+  coreVersion(): string;
+}
+
+export function presetState(presets: Record<string, Scenario>, name: string): AppState {
+  return { preset: name, config: clone(presets[name]), off: new Set(), log: false, logEst: false };
+}
+
+interface Pinned { run: PlotRun; metrics: LoopMetrics[]; title: string }
+
+export class Playground {
+  state!: AppState;
+  /** The run in flight came from a link: a validation error falls back to the preset. */
+  fromLink = false;
+  edits!: EditTools;
+  readonly plots: Plots;
+  private controls!: Controls;
+  private anim: Animation | null = null;
+  private lastResult: RunResult | null = null;
+  private lastRun: PlotRun | null = null;
+  private lastTitle = '';
+  private live: PlotRun | null = null;
+  private progressAt = 0;
+  private reportAsked = true;
+  private reportedGen = 0;
+  /** Says the run finished, once its report is in (set while the report is awaited). */
+  private finish: (() => void) | null = null;
+  /** No progress or frames before this long into a run (ms): a committed edit's run ends soon. */
+  private quietMs = 0;
+  /** The phase of the edit asking for a run ('live': a slider moves: no validation report). */
+  private livePhase: EditPhase = 'commit';
+  private pinned: Pinned | null = null;
+  private lastRunJson = '';
+  private loopIndex: number[] = []; // run-config loop index → state loop index, per current run
+  private debounce = 0;
+  private editStarted: number | null = null; // first edit since the last run was asked for
+  private runAskedAt = 0;
+  private statusEl = byId('status');
+  private statusText = byId('status-text');
+  private progress = byId<HTMLProgressElement>('progress');
+  private pinBtn = byId<HTMLButtonElement>('pin');
+  private claimsShown: boolean;
+
+  constructor(
+    private runner: Runner,
+    private presets: Record<string, Scenario>,
+    panels: Record<Panel, HTMLElement | null>,
+    embed: boolean,
+    private host: PlaygroundHost,
+  ) {
+    this.claimsShown = panels.claims !== null;
+    this.plots = new Plots(panels, embed, (t) => t !== null && this.anim?.follow(t));
+    if (panels.animation) this.anim = new Animation(panels.animation, (t) => this.plots.setTime(t));
+    // What the plots drew, for the tests and perf.mjs: frames, and the run and samples shown.
+    this.plots.onFrame = (samples) => {
+      const ds = this.statusEl.dataset;
+      ds.frames = String(this.plots.frames);
+      ds.frameGen = String(this.live ? this.runner.current : this.lastResult?.gen ?? 0);
+      ds.frameSamples = String(samples);
+      ds.frameAt = performance.now().toFixed(1);
+    };
+    this.listen();
+    onThemeChange(() => {
+      this.plots.rebuild();
+      this.anim?.draw();
+    });
+  }
+
+  /** Shows `state` (from a link) in the form and runs it; the undo history starts from it. */
+  load(state: AppState, fromLink: boolean): void {
+    this.state = state;
+    this.fromLink = fromLink;
+    this.controls = new Controls(byId('controls'), this.state, this.presets, (k, p) => this.onEdit(k, p));
+    this.controls.render();
+    this.edits ??= new EditTools(this.presets, () => this.state, (s, what) => this.restore(s, what));
+    this.edits.restart();
+    this.syncToggles();
+    this.requestRun(true);
+  }
+
+  /** A map cell's scenario (the core's, only the map's loops) becomes the configuration. */
+  openScenario(s: Scenario): void {
+    this.state.config = s;
+    this.state.off = new Set();
+    this.fromLink = false;
+    this.controls.render();
+    this.edits.commit();
+    byId('results').focus({ preventScroll: true });
+    this.requestRun(true);
+  }
+
+  /** The title of the configuration now ("Case 1 · modified: μ = 0.4"). */
+  title(): string {
+    return this.edits?.title() ?? PRESET_LABELS[this.state.preset] ?? this.state.preset;
+  }
+
+  private restore(s: Snapshot, _what: string): void {
+    this.state.preset = s.preset;
+    this.state.config = s.config;
+    this.state.off = new Set(s.off);
+    this.fromLink = false;
+    this.controls.render();
+    this.requestRun();
+  }
+
+  /** The configuration that runs: switched-off loops left out. */
+  runConfig(): { config: Scenario; index: number[] } {
+    const config = clone(this.state.config);
+    const index: number[] = [];
+    config.loops = this.state.config.loops.filter((_, i) => {
+      if (this.state.off.has(i)) return false;
+      index.push(i);
+      return true;
+    });
+    return { config, index };
+  }
+
+  private setStatus(s: 'loading' | 'running' | 'finished' | 'invalid' | 'error', text: string): void {
+    this.statusEl.dataset.state = s;
+    this.statusText.textContent = text;
+    this.progress.hidden = s !== 'running';
+  }
+
+  /** `linkNow`: a committed edit (the link is rewritten at once, the plots stream slower). */
+  requestRun(force = false, linkNow = true): void {
+    clearTimeout(this.debounce);
+    this.host.changed(linkNow);
+    this.edits?.refresh();
+    const { config, index } = this.runConfig();
+    const json = JSON.stringify(config);
+    if (!force && json === this.lastRunJson) {
+      this.editStarted = null;
+      return;
+    }
+    this.lastRunJson = json;
+    this.loopIndex = index;
+    // The edit that asked for this run (or the page's start, for the first run).
+    this.runAskedAt = this.editStarted ?? (this.lastResult ? performance.now() : 0);
+    this.editStarted = null;
+    this.reportAsked = this.livePhase !== 'live';
+    this.finish = null;
+    const gen = this.runner.run(config, this.reportAsked);
+    this.statusEl.dataset.runGen = String(gen);
+    delete this.statusEl.dataset.firstChunkMs;
+    this.statusEl.dataset.askedAt = this.runAskedAt.toFixed(1);
+    // The loops are known from the config: their plots are laid out now, filled as samples come.
+    this.live = {
+      loops: config.loops.map((l, k) => ({ id: l.id, style: loopStyle(index[k] ?? k), observer: l.observer?.type !== 'none', data: noData(l.id) })),
+      tEnd: Number(config.integrator?.t_end) || 0,
+    };
+    this.quietMs = linkNow ? COMMIT_STREAM_MS : 0;
+    this.progressAt = 0;
+    this.plots.show(this.live, this.ghost(true), this.state.log, this.state.logEst, true, linkNow ? COMMIT_STREAM_MS : LIVE_STREAM_MS, !linkNow);
+    this.progress.value = 0;
+    this.setStatus('running', 'Running…');
+  }
+
+  /** The faint run behind: the pinned one, else (while a new run comes in) the previous one. */
+  private ghost(streaming: boolean): PlotRun | null {
+    return this.pinned?.run ?? (streaming ? this.lastRun : null);
+  }
+
+  private onEdit(kind: EditKind, phase: EditPhase): void {
+    this.editStarted ??= performance.now();
+    this.fromLink = false;
+    if (kind === 'structure') this.controls.render();
+    clearTimeout(this.debounce);
+    if (phase === 'commit') this.edits.commit();
+    this.livePhase = phase;
+    if (phase === 'typing') this.debounce = window.setTimeout(() => this.requestRun(false, false), TYPING_MS);
+    else this.requestRun(false, phase === 'commit');
+    this.livePhase = 'commit';
+  }
+
+  private stylesOf(ids: string[]): Map<string, LoopStyle> {
+    const m = new Map<string, LoopStyle>();
+    ids.forEach((id, k) => m.set(id, loopStyle(this.loopIndex[k] ?? k)));
+    return m;
+  }
+
+  showClaims(): void {
+    if (!this.claimsShown) return; // an embed without the claims panel does not compute them
+    const c = this.state.preset === 'case2' ? 2 : 1;
+    const reading: Compensation = this.controls.reading() ?? 'literal';
+    showClaims(this.runner.claims(c, reading), c, reading);
+  }
+
+  // ---------------------------------------------------------------- the workers' answers
+
+  validated(msg: FromWorker & { type: 'validated' }): void {
+    this.reportedGen = msg.gen;
+    if (msg.report.errors.length === 0) this.finish?.();
+    if (msg.report.errors.length > 0 && this.fromLink) {
+      // A link whose config the core refuses: say why, then show the preset.
+      showAlert([
+        ...msg.report.errors.slice(0, 5).map((e) => `${e.path || 'config'}: ${e.message}.`),
+        `Showing the preset “${PRESET_LABELS[this.state.preset] ?? this.state.preset}” instead.`,
+      ]);
+      const next = presetState(this.presets, this.state.preset);
+      next.log = this.state.log;
+      next.logEst = this.state.logEst;
+      this.load(next, false);
+      return;
+    }
+    this.controls.showReport(msg.report, this.loopIndex);
+    const ids = this.runConfig().config.loops.map((l) => l.id);
+    renderStability(byId('stability'), msg.stability.map((entry: StabilityEntry, k) => ({ id: ids[k] ?? `loop ${k + 1}`, entry })));
+    if (msg.report.errors.length > 0) {
+      this.setStatus('invalid', `The configuration has ${msg.report.errors.length} problem(s), marked beside the fields; the plots show the last valid run.`);
+      this.editStarted = null;
+      this.live = null;
+      this.plots.show(this.lastRun, this.pinned?.run ?? null, this.state.log, this.state.logEst, false);
+    }
+  }
+
+  /** New samples of loop `index` of the run in flight: the plots fill in. */
+  chunk(run: LiveRun, index: number): void {
+    const live = this.live;
+    if (!live || run.gen !== this.runner.current) return;
+    if (!this.statusEl.dataset.firstChunkMs) this.statusEl.dataset.firstChunkMs = (performance.now() - this.runAskedAt).toFixed(1);
+    const d = run.loops[index];
+    const slot = live.loops[index];
+    if (d && slot && slot.data !== d) slot.data = d;
+    this.plots.grew();
+    // Progress, at most every PROGRESS_MS (each write is a repaint and a commit), whatever
+    // plots are on screen; for a committed edit only once its run takes a while.
+    const now = performance.now();
+    if (now - this.progressAt >= PROGRESS_MS && now - this.runAskedAt >= this.quietMs) {
+      this.progressAt = now;
+      this.progress.value = run.progress();
+      this.statusText.textContent = `Running… t = ${run.time().toFixed(1)} s of ${run.tEnd} s`;
+    }
+  }
+
+  result(msg: RunResult): void {
+    const t0 = performance.now();
+    this.fromLink = false;
+    this.lastResult = msg;
+    const styles = this.stylesOf(msg.loops.map((l) => l.id));
+    const loops: PlotLoop[] = msg.loops.map((d) => ({ id: d.id, style: styles.get(d.id)!, observer: d.names.includes('taudhat_u'), data: d }));
+    this.lastRun = { loops, tEnd: Number(msg.scenario.integrator.t_end) };
+    this.lastTitle = this.title();
+    this.live = null;
+    this.plots.show(this.lastRun, this.ghost(false), this.state.log, this.state.logEst, false);
+    this.anim?.setLoops(loops);
+    renderMetrics(byId('metrics'), msg.metrics, styles, this.pinned?.metrics ?? null);
+    renderLegend(msg.metrics, styles, this.pinned ? `the pinned run (${this.pinned.title})` : null);
+    renderExports(msg.loops);
+    this.showClaims();
+    this.statusEl.dataset.resultMs = (performance.now() - t0).toFixed(1);
+    this.statusEl.dataset.resultAtMs = (t0 - this.runAskedAt).toFixed(1);
+    // uPlot commits its drawing in a microtask; after the next frame's paint every panel is on
+    // screen, and only then is the run reported finished (the tests and perf.mjs wait on it).
+    // The run is finished once its config's report (messages, eq 26) is in too.
+    this.finish = () => this.finished(msg);
+    if (this.reportedGen === msg.gen || !this.reportAsked) this.finish();
+  }
+
+  /** Every panel is drawn: say so on the frame after (the tests and perf.mjs wait on it). */
+  private finished(msg: RunResult): void {
+    this.finish = null;
+    requestAnimationFrame(() => setTimeout(() => {
+      if (this.runner.current !== msg.gen) return; // superseded while drawing
+      const latency = performance.now() - this.runAskedAt;
+      const diverged = msg.metrics.filter((m) => m.status.state === 'diverged').map((m) => m.id);
+      if (diverged.length) this.statusEl.dataset.diverged = diverged.join(',');
+      else delete this.statusEl.dataset.diverged;
+      this.setStatus('finished', `Finished: ${msg.loops.length} loop(s), ${msg.metrics[0]?.steps ?? 0} steps each, ${(msg.elapsedMs / 1000).toFixed(2)} s in the core on ${msg.workers} worker(s)${diverged.length ? `; diverged: ${diverged.join(', ')}` : ''}.`);
+      this.statusEl.dataset.run = String(msg.gen);
+      this.statusEl.dataset.latencyMs = latency.toFixed(1);
+      this.statusEl.dataset.coreMs = msg.elapsedMs.toFixed(1);
+      this.statusEl.dataset.workerMs = msg.wallMs.toFixed(1);
+      this.statusEl.dataset.workers = String(msg.workers);
+    }, 0));
+  }
+
+  failed(message: string): void {
+    this.setStatus('error', `Error: ${message}`);
+    this.editStarted = null;
+  }
+
+  // ---------------------------------------------------------------- pin, toggles, downloads
+
+  private togglePin(): void {
+    if (this.pinned) this.pinned = null;
+    else if (this.lastRun && this.lastResult) this.pinned = { run: this.lastRun, metrics: this.lastResult.metrics, title: this.lastTitle };
+    this.pinBtn.setAttribute('aria-pressed', String(this.pinned !== null));
+    this.pinBtn.textContent = this.pinned ? 'Unpin run' : 'Pin run';
+    this.pinBtn.title = this.pinned ? `Pinned: ${this.pinned.title}` : 'Keep this run as a faint ghost on every plot, and show each metric’s change against it';
+    const r = this.lastResult;
+    if (!r) return;
+    const styles = this.stylesOf(r.loops.map((l) => l.id));
+    this.plots.show(this.live ?? this.lastRun, this.live ? this.ghost(true) : this.ghost(false), this.state.log, this.state.logEst, this.live !== null);
+    renderMetrics(byId('metrics'), r.metrics, styles, this.pinned?.metrics ?? null);
+    renderLegend(r.metrics, styles, this.pinned ? `the pinned run (${this.pinned.title})` : null);
+  }
+
+  private syncToggles(): void {
+    byId<HTMLInputElement>('log-toggle').checked = this.state.log;
+    byId<HTMLInputElement>('log-est-toggle').checked = this.state.logEst;
+  }
+
+  private listen(): void {
+    // Log toggles only redraw: the run is the same.
+    for (const [id, key] of [['log-toggle', 'log'], ['log-est-toggle', 'logEst']] as const) {
+      byId<HTMLInputElement>(id).addEventListener('change', (e) => {
+        this.state[key] = (e.target as HTMLInputElement).checked;
+        this.host.changed(true);
+        this.plots.show(this.live ?? this.lastRun, this.ghost(this.live !== null), this.state.log, this.state.logEst, this.live !== null);
+      });
+    }
+    this.pinBtn.addEventListener('click', () => this.togglePin());
+    byId('reset-zoom').addEventListener('click', () => this.plots.resetZoom());
+    byId('export-json').addEventListener('click', () => {
+      const r = this.lastResult;
+      if (!r) return;
+      const units: Record<string, string> = {};
+      const first = r.loops[0];
+      if (first) first.names.forEach((n, i) => (units[n] = first.units[i]));
+      downloadJson({
+        generator: 'rov-sim playground', core_version: this.host.coreVersion(), link: location.href, preset: this.state.preset,
+        scenario: r.scenario, metrics: r.metrics, units,
+      });
+    });
+    wireExports(this.plots, () => this.title(), () => `rov-sim ${this.host.coreVersion()} · ${location.href.length > 120 ? `${location.href.slice(0, 117)}…` : location.href}`);
+    byId('controls').addEventListener('submit', (e) => e.preventDefault());
+  }
+}

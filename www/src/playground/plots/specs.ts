@@ -1,0 +1,157 @@
+// What each plot shows: for every chart of the four panels, its title, axis label with unit,
+// and where each series' samples come from (a channel of the core, or the estimation error
+// τ_d − τ̂_d computed from two of them), for the run on screen and for a faint ghost run.
+import type { LoopData } from '../../core/protocol';
+import { type LoopStyle } from '../../shared/format';
+import type { Panel } from '../../shared/share';
+import { LOG_FLOOR } from './axes';
+import type { Samples } from './decimate';
+
+export interface PlotLoop {
+  id: string;
+  style: LoopStyle;
+  /** Whether the loop has an observer (so an estimation error to plot). */
+  observer: boolean;
+  /** Samples 0 .. data.length are valid (a run in flight fills them as it goes; before its
+   * first samples arrive the loop has no channels at all). */
+  data: LoopData;
+}
+
+/** A loop whose samples have not arrived yet. */
+export const noData = (id: string): LoopData => ({ id, names: [], units: [], channels: [], length: 0, total: 0 });
+
+/** A run as the plots see it (the one in flight, the last finished, or a pinned one). */
+export interface PlotRun {
+  loops: PlotLoop[];
+  /** End of the run's time span (s). */
+  tEnd: number;
+}
+
+export interface SeriesDef {
+  label: string;
+  color: string;
+  dash: number[];
+  width: number;
+  /** Loop id, or null for the reference. */
+  loop: string | null;
+  ghost: boolean;
+  source: Samples;
+}
+
+export interface ChartSpec {
+  name: string;
+  panel: Panel;
+  title: string;
+  yLabel: string;
+  unit: string;
+  log: boolean;
+  /** The series of this chart for one run (the reference first, where there is one). */
+  series(run: PlotRun, ghost: boolean): SeriesDef[];
+}
+
+export const col = (d: LoopData, name: string): Float64Array | undefined => {
+  const i = d.names.indexOf(name);
+  return i < 0 ? undefined : d.channels[i];
+};
+
+const EMPTY: Samples = { t: new Float64Array(0), y: new Float64Array(0), len: 0 };
+
+// A loop still waiting for its first samples gets an empty series, so the plots keep the same
+// series from a run's start to its end (and uPlot is not rebuilt as the loops come in).
+const samples = (d: LoopData, name: string): Samples | null => {
+  if (d.names.length === 0) return EMPTY;
+  const t = col(d, 't'), y = col(d, name);
+  return t && y ? { t, y, len: d.length } : null;
+};
+
+// τ_d − τ̂_d per loop and DOF, filled up to the samples received (a run in flight grows).
+const estCache = new WeakMap<LoopData, Map<string, { e: Float64Array; filled: number }>>();
+function estError(d: LoopData, k: string): Samples | null {
+  if (d.names.length === 0) return EMPTY;
+  const t = col(d, 't'), td = col(d, `taud_${k}`), th = col(d, `taudhat_${k}`);
+  if (!t || !td || !th) return null;
+  let m = estCache.get(d);
+  if (!m) estCache.set(d, (m = new Map()));
+  let c = m.get(k);
+  if (!c || c.e.length < td.length) m.set(k, (c = { e: new Float64Array(td.length), filled: 0 }));
+  for (let i = c.filled; i < d.length; i++) c.e[i] = td[i] - th[i];
+  c.filled = Math.max(c.filled, d.length);
+  return { t, y: c.e, len: d.length };
+}
+
+const logAbs = (v: number): number => (Number.isFinite(v) ? Math.max(Math.abs(v), LOG_FLOOR) : NaN);
+// The transform a chart applies before drawing (|e| with a floor on log plots).
+const identity = (v: number): number => v;
+/** The transform a chart applies before drawing; the same function each time (decimation caches on it). */
+export const transformOf = (spec: ChartSpec): ((v: number) => number) => (spec.log ? logAbs : identity);
+
+export const REF_STYLE = { color: '#444444', dash: [6, 4] };
+
+const DOFS = [
+  { k: 'u', name: 'surge', unit: 'N' },
+  { k: 'v', name: 'sway', unit: 'N' },
+  { k: 'r', name: 'yaw', unit: 'N·m' },
+];
+const POSE = [
+  { ch: 'x', ref: 'x_d', err: 'e_x', sym: 'x', unit: 'm' },
+  { ch: 'y', ref: 'y_d', err: 'e_y', sym: 'y', unit: 'm' },
+  { ch: 'psi', ref: 'psi_d', err: 'e_psi', sym: 'ψ', unit: 'rad' },
+];
+
+function perLoop(run: PlotRun, ghost: boolean, source: (d: LoopData) => Samples | null, observersOnly = false): SeriesDef[] {
+  const out: SeriesDef[] = [];
+  for (const l of run.loops) {
+    if (observersOnly && !l.observer) continue;
+    const s = source(l.data);
+    if (s) out.push({ label: ghost ? `${l.id} (ghost)` : l.id, color: l.style.color, dash: l.style.dash, width: ghost ? 1.25 : 1.75, loop: l.id, ghost, source: s });
+  }
+  return out;
+}
+
+/** Every time chart, in panel order; `refColor` is the theme's reference colour. */
+export function chartSpecs(log: boolean, logEst: boolean, refColor: string, hasObserver: boolean): ChartSpec[] {
+  const out: ChartSpec[] = [];
+  for (const p of POSE) {
+    out.push({
+      name: `traj-${p.ch}`, panel: 'trajectory', title: `${p.sym} against time`, yLabel: `${p.sym} (${p.unit})`, unit: p.unit, log: false,
+      series: (run, ghost) => {
+        const ref = !ghost && run.loops[0] ? samples(run.loops[0].data, p.ref) : null;
+        const r: SeriesDef[] = ref ? [{ label: 'reference', color: refColor, dash: REF_STYLE.dash, width: 1.5, loop: null, ghost, source: ref }] : [];
+        return [...r, ...perLoop(run, ghost, (d) => samples(d, p.ch))];
+      },
+    });
+  }
+  if (hasObserver) {
+    for (const d of DOFS) {
+      out.push({
+        name: `est-${d.k}`, panel: 'estimation', title: `${d.name} estimation error`,
+        yLabel: logEst ? `|τ_d − τ̂_d| ${d.name} (${d.unit}, log)` : `τ_d − τ̂_d ${d.name} (${d.unit})`, unit: d.unit, log: logEst,
+        series: (run, ghost) => perLoop(run, ghost, (l) => estError(l, d.k), true),
+      });
+    }
+  }
+  for (const p of POSE) {
+    out.push({
+      name: `err-${p.ch}`, panel: 'tracking', title: `${p.sym} tracking error`,
+      yLabel: log ? `|${p.sym} − ${p.sym}_d| (${p.unit}, log)` : `${p.sym} − ${p.sym}_d (${p.unit})`, unit: p.unit, log,
+      series: (run, ghost) => perLoop(run, ghost, (l) => samples(l, p.err)),
+    });
+  }
+  for (const d of DOFS) {
+    out.push({
+      name: `tau-${d.k}`, panel: 'inputs', title: `control input τ_${d.k}`, yLabel: `τ_${d.k} (${d.unit})`, unit: d.unit, log: false,
+      series: (run, ghost) => perLoop(run, ghost, (l) => samples(l, `tau_${d.k}`)),
+    });
+  }
+  return out;
+}
+
+/** Whether any loop of the run has an observer (so the estimation panel has plots). */
+export const anyObserver = (run: PlotRun | null): boolean => !!run?.loops.some((l) => l.observer);
+
+/** "solid", "dashed", "dotted", "dash-dot" — how a dash pattern reads, for labels. */
+export function dashName(dash: number[]): string {
+  if (dash.length === 0) return 'solid';
+  if (dash.length >= 4) return 'dash-dot';
+  return dash[0] <= 3 ? 'dotted' : dash[0] >= 12 ? 'long-dashed' : 'dashed';
+}

@@ -1,0 +1,323 @@
+// The Robustness view: a map of one metric over one or two parameters, one heatmap per loop,
+// computed by a pool of sweep workers from the Playground's configuration. The settings form
+// never checks values itself: the core's `new Sweep(spec)` message is shown (from the planner
+// worker, as the settings are typed). Clicking a cell opens that point's scenario in the
+// Playground; the CSV is the core's own lines, so it equals `rov-sim sweep` byte for byte.
+import type { Scenario, SweepSpec } from '../../pkg/rov_sim.js';
+import { Planner, SweepPool, poolSize, type PointDone } from '../core/sweep-pool';
+import type { SweepInfo } from '../core/sweep-protocol';
+import { byId, clear, h } from '../shared/dom';
+import { download } from '../shared/export';
+import { fmt } from '../shared/format';
+import { MapForm } from './map-form';
+import { describePath } from './map-params';
+import { DEFAULT_MAP, buildSpec, cloneMap, sameBase, type MapSettings } from './map-settings';
+import { MapSet, fmtDuration, type MapRun } from './maps';
+
+export interface Base {
+  config: Scenario;
+  /** Ids of the loops the Playground runs (its default loop selection). */
+  running: string[];
+  /** What the base is, for people (preset and edits). */
+  description: string;
+}
+
+export interface RobustnessHost {
+  base(): Base;
+  /** Show this scenario in the Playground and run it. */
+  open(s: Scenario): void;
+  /** The settings changed: rewrite the link. */
+  changed(): void;
+}
+
+const VALIDATE_MS = 300;
+// Loop-steps per second per worker for the time estimate before a first map has measured it
+// (three loops of 10⁵ RK4 steps take ~0.2 s in Chromium's wasm on this project's CI machine).
+const GUESS_RATE = 1.5e6;
+
+export class Robustness {
+  settings: MapSettings = cloneMap(DEFAULT_MAP);
+  private planner: Planner;
+  private pool: SweepPool | null = null;
+  private run: MapRun | null = null;
+  private mapSet: MapSet;
+  private form: MapForm;
+  private choicesKey = '';
+  private validateTimer = 0;
+  private drawQueued = false;
+  private visible = false;
+  private dirtyBase = true;
+  private rate: number | null = null; // measured loop-steps/s per worker
+  private lastValid: { key: string; info: SweepInfo } | null = null;
+  private opened: string | null = null; // the last cell opened in the Playground, as JSON
+
+  private issues = byId('map-issues');
+  private summary = byId('map-summary');
+  private baseEl = byId('map-base');
+  private stale = byId('map-stale');
+  private status = byId('map-status');
+  private statusText = byId('map-status-text');
+  private progress = byId<HTMLProgressElement>('map-progress');
+  private runBtn = byId<HTMLButtonElement>('map-run');
+  private cancelBtn = byId<HTMLButtonElement>('map-cancel');
+  private csvBtn = byId<HTMLButtonElement>('map-csv');
+  private specBtn = byId<HTMLButtonElement>('map-spec');
+  private mapsEl = byId('maps');
+
+  constructor(private host: RobustnessHost) {
+    this.planner = new Planner((m) => this.showIssue(m));
+    this.form = new MapForm(byId<HTMLFormElement>('map-form'), {
+      changed: (kind, now) => {
+        this.host.changed();
+        if (kind === 'display') this.scheduleDraw();
+        else this.validateSoon(now ? 0 : VALIDATE_MS);
+      },
+    });
+    this.runBtn.addEventListener('click', () => this.start());
+    this.cancelBtn.addEventListener('click', () => this.cancel());
+    this.csvBtn.addEventListener('click', () => this.exportCsv());
+    this.specBtn.addEventListener('click', () => this.exportSpec());
+    let lastWidth = 0;
+    new ResizeObserver(() => {
+      const w = this.mapsEl.clientWidth;
+      if (w !== lastWidth && w > 0) {
+        lastWidth = w;
+        this.scheduleDraw();
+      }
+    }).observe(this.mapsEl);
+    this.mapSet = new MapSet(this.mapsEl, byId('map-key'), (i) => void this.openPoint(i));
+    this.setStatus('idle', 'Set the map up and press Run map.');
+  }
+
+  /** New settings (from a link). */
+  setSettings(m: MapSettings): void {
+    this.settings = cloneMap(m);
+    this.renderForm(this.host.base());
+    this.scheduleDraw();
+    // Checked when the view is shown: the planner's work waits until someone looks.
+    this.dirtyBase = true;
+    if (this.visible) this.refreshBase();
+  }
+
+  /** The Playground's configuration changed. */
+  baseChanged(): void {
+    this.dirtyBase = true;
+    if (this.visible) this.refreshBase();
+  }
+
+  shown(on: boolean): void {
+    this.visible = on;
+    if (on && this.dirtyBase) this.refreshBase();
+  }
+
+  private refreshBase(): void {
+    this.dirtyBase = false;
+    const b = this.host.base();
+    this.baseEl.textContent = `Base scenario: ${b.description}. Every grid point is this scenario with the map's parameters set; the loops below are its loops.`;
+    // The parameter list depends on the base's loops and types only: keep the form (and the
+    // focus in it) unless those changed.
+    if (baseKey(b) !== this.choicesKey) this.renderForm(b);
+    this.updateStale();
+    this.validateSoon();
+  }
+
+  private renderForm(b: Base): void {
+    this.choicesKey = baseKey(b);
+    this.form.render(this.settings, b);
+  }
+
+  // ---------------------------------------------------------------- validation
+
+  private currentSpec(): { spec: SweepSpec; base: Base } {
+    const base = this.host.base();
+    return { spec: buildSpec(this.settings, base.config, base.running), base };
+  }
+
+  private validateSoon(ms = VALIDATE_MS): void {
+    clearTimeout(this.validateTimer);
+    this.validateTimer = window.setTimeout(() => void this.validate(), ms);
+  }
+
+  private async validate(): Promise<void> {
+    const { spec, base } = this.currentSpec();
+    const key = JSON.stringify(spec);
+    this.summary.textContent = 'Checking the settings…';
+    const v = await this.planner.validate(spec);
+    if (v === null) return; // a newer check is on its way
+    if (!v.ok) {
+      this.lastValid = null;
+      this.showIssue(v.message);
+      this.summary.textContent = '';
+      return;
+    }
+    this.lastValid = { key, info: v };
+    this.showIssue(null);
+    const loops = spec.loops?.length ?? base.config.loops.length;
+    const steps = Math.round(base.config.integrator.t_end / base.config.integrator.dt);
+    const dims = v.axisValues.map((a) => a.length).join(' × ');
+    const workers = Math.min(poolSize(), v.size);
+    const secs = (v.size * loops * steps) / ((this.rate ?? GUESS_RATE) * workers);
+    this.summary.textContent = `${dims} = ${v.size} point(s) × ${loops} loop(s) = ${v.size * loops} runs of ${fmt(base.config.integrator.t_end)} s (${steps.toLocaleString('en')} steps each); about ${fmtDuration(secs)} on ${workers} worker(s)${this.rate ? '' : ' (a first guess)'}.`;
+  }
+
+  private showIssue(message: string | null): void {
+    clear(this.issues);
+    this.form.markInvalid(message);
+    if (message) this.issues.append(h('span', { class: 'error' }, message));
+  }
+
+  // ---------------------------------------------------------------- running
+
+  private start(): void {
+    this.pool?.cancel();
+    const { spec, base } = this.currentSpec();
+    const key = JSON.stringify(spec);
+    const known = this.lastValid?.key === key ? this.lastValid.info.size : Infinity;
+    const workers = Math.max(1, Math.min(poolSize(), known));
+    const ids = new Set(spec.loops ?? []);
+    this.run = {
+      spec, loops: base.config.loops.filter((l) => ids.has(l.id)).map((l) => l.id),
+      info: null, rows: [], csv: [], done: 0, t0: performance.now(), wallMs: null, workers,
+      axes: spec.axes.map((a) => describePath(a.path, this.form.choices) ?? { label: a.path, unit: '?' }),
+      state: 'starting',
+    };
+    const run = this.run;
+    this.opened = null;
+    this.runBtn.disabled = true;
+    this.cancelBtn.disabled = false;
+    this.csvBtn.disabled = true;
+    this.updateStale();
+    this.setStatus('running', `Starting ${workers} worker(s)…`);
+    this.pool = new SweepPool(spec, workers, {
+      ready: (info) => {
+        if (this.run !== run) return;
+        run.info = info;
+        run.rows = new Array(info.size).fill(null);
+        run.csv = new Array(info.size).fill(null);
+        run.state = 'running';
+        this.showIssue(null);
+        this.mapSet.setup(run);
+        this.progress.max = info.size;
+        this.scheduleDraw();
+      },
+      point: (p: PointDone) => {
+        if (this.run !== run) return;
+        run.rows[p.index] = p.rows;
+        run.csv[p.index] = p.csv;
+        run.done++;
+        this.scheduleDraw();
+      },
+      done: () => {
+        if (this.run !== run) return;
+        run.state = 'finished';
+        this.pool = null;
+        const steps = run.spec.base.integrator.t_end / run.spec.base.integrator.dt;
+        // Draw, then report finished on the frame after (the tests and perf script wait on it).
+        this.scheduleDraw();
+        requestAnimationFrame(() => setTimeout(() => {
+          if (this.run !== run) return;
+          run.wallMs = performance.now() - run.t0;
+          const n = run.info?.size ?? 0;
+          this.rate = (n * run.loops.length * steps) / (run.wallMs / 1000) / run.workers;
+          this.finishButtons();
+          this.csvBtn.disabled = false;
+          const pps = n / (run.wallMs / 1000);
+          this.setStatus('finished', `Finished: ${n} point(s) × ${run.loops.length} loop(s) in ${fmtDuration(run.wallMs / 1000)} (${pps.toFixed(2)} points/s, ${run.workers} worker(s)).`);
+          Object.assign(this.status.dataset, { wallMs: run.wallMs.toFixed(0), workers: String(run.workers), points: String(n), pointsPerS: pps.toFixed(3) });
+        }, 0));
+      },
+      failed: (message) => {
+        if (this.run !== run) return;
+        run.state = 'error';
+        this.pool = null;
+        this.finishButtons();
+        this.showIssue(message);
+        this.setStatus('error', `The map could not run: ${message}`);
+      },
+    });
+  }
+
+  private cancel(): void {
+    if (!this.pool || !this.run) return;
+    this.pool.cancel();
+    this.pool = null;
+    const run = this.run;
+    run.state = 'cancelled';
+    this.finishButtons();
+    this.setStatus('cancelled', `Cancelled after ${run.done} of ${run.info?.size ?? '?'} point(s), ${fmtDuration((performance.now() - run.t0) / 1000)}; the cells computed so far are shown. The CSV needs a complete map.`);
+    this.scheduleDraw();
+  }
+
+  private finishButtons(): void {
+    this.runBtn.disabled = false;
+    this.cancelBtn.disabled = true;
+  }
+
+  private setStatus(state: string, text: string): void {
+    this.status.dataset.state = state;
+    if (state !== 'finished') for (const k of ['wallMs', 'workers', 'points', 'pointsPerS']) delete this.status.dataset[k];
+    this.statusText.textContent = text;
+    this.progress.hidden = state !== 'running';
+  }
+
+  private progressText(run: MapRun): void {
+    const n = run.info?.size ?? 0;
+    const el = (performance.now() - run.t0) / 1000;
+    this.progress.value = run.done;
+    const left = run.done > 0 ? fmtDuration((el / run.done) * (n - run.done)) : '…';
+    this.statusText.textContent = `Running: ${run.done} of ${n} points (${n ? Math.floor((100 * run.done) / n) : 0} %), ${fmtDuration(el)} elapsed, about ${left} left; ${run.workers} worker(s).`;
+  }
+
+  private updateStale(): void {
+    const r = this.run;
+    const now = this.host.base().config;
+    // Fresh while the base differs only in the swept parameters, or is a cell opened from it.
+    this.stale.hidden = !r || sameBase(r.spec.base, now, r.spec.axes.map((a) => a.path)) || this.opened === JSON.stringify(now);
+  }
+
+  // ---------------------------------------------------------------- maps
+  private scheduleDraw(): void {
+    if (this.drawQueued) return;
+    this.drawQueued = true;
+    requestAnimationFrame(() => {
+      this.drawQueued = false;
+      const run = this.run;
+      if (!run?.info) return;
+      if (run.state === 'running') this.progressText(run);
+      this.mapSet.draw(run, this.settings);
+    });
+  }
+  private async openPoint(i: number): Promise<void> {
+    const run = this.run;
+    if (!run) return;
+    try {
+      const s = await this.planner.scenario(run.spec, i);
+      if (this.run !== run) return;
+      this.opened = JSON.stringify(s);
+      this.host.open(s);
+    } catch (e) {
+      this.showIssue(`could not open point ${i}: ${e instanceof Error ? e.message : String(e)}`);
+    }
+  }
+
+  /** The map as `rov-sim sweep` writes it: header, then every point's rows in index order. */
+  csvText(): string | null {
+    const run = this.run;
+    if (!run?.info || run.state !== 'finished' || run.csv.some((c) => c === null)) return null;
+    return `${run.info.header}\n${run.csv.join('')}`;
+  }
+
+  private exportCsv(): void {
+    const text = this.csvText();
+    if (text) download('rov-sim_map.csv', new Blob([text], { type: 'text/csv' }));
+  }
+
+  private exportSpec(): void {
+    const spec = this.run?.state === 'finished' ? this.run.spec : this.currentSpec().spec;
+    download('rov-sim_map-spec.json', new Blob([JSON.stringify(spec, null, 2) + '\n'], { type: 'application/json' }));
+  }
+}
+
+// What the form's choices depend on: the base's loops (and which run), disturbance and reference types.
+const baseKey = (b: Base): string =>
+  JSON.stringify([b.config.loops.map((l) => [l.id, l.observer.type, l.controller.type]), b.running, b.config.disturbance.type, b.config.reference.type]);
