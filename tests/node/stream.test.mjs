@@ -43,7 +43,7 @@ test('channelsSince chunks concatenate to every channel of the whole run, bit fo
   });
   // Nothing new: an empty chunk; past the end: a clear error, not a panic.
   assert.equal(sim.channelsSince(ids[0], sim.recordedLength(ids[0])).length, 0);
-  assert.throws(() => sim.channelsSince(ids[0], sim.recordedLength(ids[0]) + 1), /channelsSince: start must be ≤ \d+ \(samples recorded\), got \d+/);
+  assert.throws(() => sim.channelsSince(ids[0], sim.recordedLength(ids[0]) + 1), /channelsSince: start \(samples recorded so far\) must be a whole number in \[0, \d+\], got \d+/);
   assert.throws(() => sim.channelsSince('nope', 0), /unknown loop "nope"/);
   sim.free();
   const only = rov.Simulation.metricsOnly(config);
