@@ -30,7 +30,8 @@ test-native:
 	$(CARGO) test
 	$(CARGO) build --release
 
-test-node: wasm-node
+# The share-link suite bundles the page's decoder from www/src (rolldown, from www/node_modules).
+test-node: wasm-node www/node_modules
 	node --test tests/node/
 
 # Browser tests need the built site, the native CLI (to compare numbers) and Debian's chromium;
