@@ -340,22 +340,74 @@ impl Sweep {
     fn validate_grid(&self, points: usize, progress: &mut dyn FnMut(usize, usize)) -> Result<(), ConfigError> {
         let combined = |a: &Axis| COMBINED_CHECKS.iter().any(|p| a.path.starts_with(p));
         let lens: Vec<usize> = self.axes.iter().map(Vec::len).collect();
-        let every_point = self.spec.axes.iter().filter(|a| combined(a)).count() > 1;
-        let total = if every_point { points } else { lens.iter().sum() };
-        let mut done = 0;
-        let mut check = |i: usize| {
-            self.scenario(i)?;
-            done += 1;
-            progress(done, total);
-            Ok(())
-        };
-        if every_point {
-            return (0..points).try_for_each(check);
+        if self.spec.axes.iter().filter(|a| combined(a)).count() > 1 {
+            return self.validate_combined(points, &lens, progress);
         }
+        let total = lens.iter().sum();
+        let mut done = 0;
         // Row-major: axis k's value j with every other axis at its first value.
         for k in 0..lens.len() {
             let stride: usize = lens[k + 1..].iter().product();
-            (0..lens[k]).try_for_each(|j| check(j * stride))?;
+            for j in 0..lens[k] {
+                self.scenario(j * stride)?;
+                done += 1;
+                progress(done, total);
+            }
+        }
+        Ok(())
+    }
+
+    /// Both axes touch fields whose checks combine ([`COMBINED_CHECKS`]; for a sweep, which
+    /// records nothing, only the integrator's): each axis value's fields are checked once (the
+    /// other axis at its first value, combined checks off), and every point only the integrator's
+    /// combined checks, on the integrator section alone (microseconds, where a whole scenario
+    /// takes ~0.1 ms: 10⁶ points in seconds, not minutes). The first point, in grid order, that
+    /// either pass refuses is then validated whole, so the error is the one per-point validation
+    /// gives; `tests/fuzz_sweep.rs` checks that the decisions agree.
+    fn validate_combined(
+        &self,
+        points: usize,
+        lens: &[usize],
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<(), ConfigError> {
+        let fields = Checks { record: false, warnings: false, combined: false };
+        let total = lens.iter().sum::<usize>() + points;
+        let mut done = 0;
+        let mut field_ok: Vec<Vec<bool>> = Vec::with_capacity(lens.len());
+        for k in 0..lens.len() {
+            let stride: usize = lens[k + 1..].iter().product();
+            let mut ok = Vec::with_capacity(lens[k]);
+            for j in 0..lens[k] {
+                ok.push(self.scenario_with(j * stride, fields).is_ok());
+                done += 1;
+                progress(done, total);
+            }
+            field_ok.push(ok);
+        }
+        let base = self.base.get("integrator").cloned().unwrap_or(Value::Null);
+        let integrator_ok = |values: &[f64]| {
+            let mut j = base.clone();
+            for (a, x) in self.spec.axes.iter().zip(values) {
+                if let Some(rel) = a.path.strip_prefix("integrator.") {
+                    if set_path(&mut j, rel, *x).is_err() {
+                        return false;
+                    }
+                }
+            }
+            serde_json::from_value::<config::IntegratorConfig>(j)
+                .is_ok_and(|ig| crate::validate::integrator_combined_errors(&ig).is_empty())
+        };
+        let stride = lens[1];
+        for i in 0..points {
+            let ok = field_ok[0][i / stride] && field_ok[1][i % stride] && integrator_ok(&self.point(i));
+            if !ok {
+                // Whole, for the message; should the two passes be stricter than it, go on.
+                self.scenario(i)?;
+            }
+            done += 1;
+            if done % 1024 == 0 || done == total {
+                progress(done, total);
+            }
         }
         Ok(())
     }
@@ -401,6 +453,10 @@ impl Sweep {
 
     /// The scenario at point `i` (only the selected loops), validated for a metrics-only run.
     pub fn scenario(&self, i: usize) -> Result<Scenario, ConfigError> {
+        self.scenario_with(i, Checks { record: false, warnings: false, combined: true })
+    }
+
+    fn scenario_with(&self, i: usize, checks: Checks) -> Result<Scenario, ConfigError> {
         if i >= self.len() {
             return Err(err("", format!("point index {i} out of range: the grid has {} points", self.len())));
         }
@@ -414,7 +470,7 @@ impl Sweep {
         if let Some(sel) = &self.spec.loops {
             s.loops.retain(|l| sel.contains(&l.id));
         }
-        let report = validate_with(&s, Checks { record: false, warnings: false });
+        let report = validate_with(&s, checks);
         if let Some(e) = report.errors.into_iter().next() {
             return Err(err(e.path, format!("{} (sweep point {i}: {})", e.message, self.describe(&values))));
         }

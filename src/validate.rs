@@ -2,7 +2,7 @@
 //! and warnings where a valid scenario may still misbehave (a step above a block's stability
 //! limit).
 
-use crate::config::{ConfigError, ConfigWarning, Scenario, MAX_LOOPS, MAX_STEPS, MAX_TERMS};
+use crate::config::{ConfigError, ConfigWarning, IntegratorConfig, Scenario, MAX_LOOPS, MAX_STEPS, MAX_TERMS};
 use crate::control::ControllerConfig;
 use crate::disturbance::Disturbance;
 use crate::observer::ObserverConfig;
@@ -115,11 +115,14 @@ pub struct Checks {
     /// Compute the warnings (step above a block's stability limit). They cost a scan of each
     /// block's stability region, ~0.3 ms per loop: sweeps, which never show them, skip them.
     pub warnings: bool,
+    /// Run the checks that combine fields ([`COMBINED_CHECKS`]). Off, each field is checked
+    /// alone (a sweep's pass over each axis value, when both axes touch the integrator).
+    pub combined: bool,
 }
 
 impl Default for Checks {
     fn default() -> Self {
-        Self { record: true, warnings: true }
+        Self { record: true, warnings: true, combined: true }
     }
 }
 
@@ -193,34 +196,12 @@ pub fn validate_with(s: &Scenario, checks: Checks) -> Report {
     let t_ok = c.num("integrator.t_end", ig.t_end, "> 0 (s)", |x| x > 0.0);
     let mut steps = None;
     if dt_ok && t_ok {
-        let n = ig.steps();
-        if n > MAX_STEPS as f64 {
-            c.fail(
-                "integrator.dt",
-                format!(
-                    "t_end / dt = {} steps; at most {MAX_STEPS} are allowed (use dt ≥ {} s or a shorter t_end)",
-                    fmt_steps(n),
-                    fmt_num(ig.t_end / MAX_STEPS as f64)
-                ),
-            );
+        if checks.combined {
+            steps = integrator_combined(&mut c, ig);
         } else {
-            steps = Some(n as u64);
-        }
-        if let Some(p) = ig.control_period {
-            let range = format!("in [dt, t_end] = [{}, {}] s", fmt_num(ig.dt), fmt_num(ig.t_end));
-            if c.num("integrator.control_period", p, &range, |x| x >= ig.dt * (1.0 - 1e-9) && x <= ig.t_end) {
-                let r = p / ig.dt;
-                if (r - r.round()).abs() > 1e-9 * r {
-                    c.fail(
-                        "integrator.control_period",
-                        format!(
-                            "must be a whole multiple of dt = {} s, got {} s ({} steps)",
-                            fmt_num(ig.dt),
-                            fmt_num(p),
-                            fmt_num(r)
-                        ),
-                    );
-                }
+            steps = Some(ig.steps().min(MAX_STEPS as f64) as u64);
+            if let Some(p) = ig.control_period {
+                c.num("integrator.control_period", p, "> 0 (s)", |x| x > 0.0);
             }
         }
     }
@@ -326,4 +307,50 @@ pub fn validate_with(s: &Scenario, checks: Checks) -> Report {
         }
     }
     Report { errors, warnings }
+}
+
+/// The integrator's checks that combine its fields (see [`COMBINED_CHECKS`]): `t_end / dt`
+/// steps and the control period against `dt` and `t_end`, for `dt > 0` and `t_end > 0`. Returns
+/// the number of steps when it is allowed. Sweeps whose two axes both touch the integrator run
+/// only these per grid point, the field checks once per axis value.
+fn integrator_combined(c: &mut Check, ig: &IntegratorConfig) -> Option<u64> {
+    let mut steps = None;
+    let n = ig.steps();
+    if n > MAX_STEPS as f64 {
+        c.fail(
+            "integrator.dt",
+            format!(
+                "t_end / dt = {} steps; at most {MAX_STEPS} are allowed (use dt ≥ {} s or a shorter t_end)",
+                fmt_steps(n),
+                fmt_num(ig.t_end / MAX_STEPS as f64)
+            ),
+        );
+    } else {
+        steps = Some(n as u64);
+    }
+    if let Some(p) = ig.control_period {
+        let range = format!("in [dt, t_end] = [{}, {}] s", fmt_num(ig.dt), fmt_num(ig.t_end));
+        if c.num("integrator.control_period", p, &range, |x| x >= ig.dt * (1.0 - 1e-9) && x <= ig.t_end) {
+            let r = p / ig.dt;
+            if (r - r.round()).abs() > 1e-9 * r {
+                c.fail(
+                    "integrator.control_period",
+                    format!(
+                        "must be a whole multiple of dt = {} s, got {} s ({} steps)",
+                        fmt_num(ig.dt),
+                        fmt_num(p),
+                        fmt_num(r)
+                    ),
+                );
+            }
+        }
+    }
+    steps
+}
+
+/// The messages of [`integrator_combined`] for `ig` (with `dt > 0` and `t_end > 0`).
+pub fn integrator_combined_errors(ig: &IntegratorConfig) -> Vec<ConfigError> {
+    let mut errors = Vec::new();
+    integrator_combined(&mut Check { errors: &mut errors }, ig);
+    errors
 }

@@ -45,7 +45,7 @@ fn scenario_files_never_panic() {
             prop_assert_eq!(&config::from_json(&s.to_json()).expect("a parsed scenario reads back"), &s);
             // Warnings cost ~1 ms per scenario here: every 16th case computes them.
             let warnings = count.load(Ordering::Relaxed) % 16 == 0;
-            let report = validate_with(&s, Checks { record: true, warnings });
+            let report = validate_with(&s, Checks { record: true, warnings, combined: true });
             for e in &report.errors {
                 prop_assert!(!e.path.is_empty() && !e.message.is_empty(), "{e:?}");
             }

@@ -204,13 +204,11 @@ fn axes_whose_checks_combine_validate_every_point() {
         loops: None,
         metrics: None,
     };
-    let mut calls = 0;
-    let e = Sweep::with_progress(spec.clone(), |_, total| {
-        calls += 1;
-        assert_eq!(total, 4);
-    })
-    .unwrap_err();
-    assert_eq!(calls, 3, "points 0, 1 and 2 pass, point 3 fails");
+    // Each of the 4 axis values' fields once, then the integrator's combined checks at each of
+    // the 4 points: 8 in all; points 0, 1 and 2 pass, point 3 fails.
+    let mut last = (0, 0);
+    let e = Sweep::with_progress(spec.clone(), |done, total| last = (done, total)).unwrap_err();
+    assert_eq!(last, (4, 8), "the axis values all pass alone; the grid stops at point 3");
     assert!(e.to_string().starts_with("integrator.dt: t_end / dt = 20000000 steps; at most 10000000"), "{e}");
     assert!(e.to_string().ends_with("(sweep point 3: integrator.dt = 0.00001, integrator.t_end = 200)"), "{e}");
 }
@@ -230,4 +228,30 @@ fn a_metrics_only_sweep_ignores_the_recorder_limit() {
         metrics: None,
     };
     assert_eq!(Sweep::new(spec).unwrap().len(), 2);
+}
+
+#[test]
+fn a_million_combined_points_stop_at_the_first_invalid_one_in_grid_order() {
+    // dt × t_end over 1000 × 1000 points: a point is invalid exactly when t_end / dt exceeds
+    // the step limit. The error must name the first such point in grid (row-major) order, as
+    // validating every point whole would; found here by brute force on the axis values.
+    let spec = SweepSpec {
+        base: Scenario::paper_case(1),
+        axes: vec![lin("integrator.dt", 1e-3, 1e-4, 1000), lin("integrator.t_end", 1.0, 1100.0, 1000)],
+        loops: None,
+        metrics: None,
+    };
+    let sweep_values = |a: &Axis| a.values.values().unwrap();
+    let (dts, ends) = (sweep_values(&spec.axes[0]), sweep_values(&spec.axes[1]));
+    let first = (0..dts.len() * ends.len())
+        .find(|i| {
+            // Steps to the first step at or after t_end (a ratio within 1e-9 of whole is whole).
+            let r = ends[i % ends.len()] / dts[i / ends.len()];
+            let n = if (r - r.round()).abs() <= 1e-9 * r.max(1.0) { r.round() } else { r.ceil() };
+            n > rov_sim::config::MAX_STEPS as f64
+        })
+        .expect("the grid has invalid points");
+    let e = Sweep::new(spec).unwrap_err();
+    assert!(e.to_string().starts_with("integrator.dt: t_end / dt = "), "{e}");
+    assert!(e.to_string().contains(&format!("(sweep point {first}: ")), "expected point {first}: {e}");
 }

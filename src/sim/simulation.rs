@@ -388,7 +388,7 @@ impl Simulation {
         table: Option<std::sync::Arc<ExoTable>>,
     ) -> Result<Self, ConfigError> {
         // A metrics-only run allocates no recorder: its memory limit does not apply.
-        let report = validate_with(&scenario, Checks { record: opts.record, warnings: true });
+        let report = validate_with(&scenario, Checks { record: opts.record, warnings: true, combined: true });
         if let Some(e) = report.errors.into_iter().next() {
             return Err(e);
         }
