@@ -103,6 +103,27 @@ for (const [what, hash, message] of BAD_LINKS) {
   });
 }
 
+test('a link that switches every loop off after a run has drawn empties the plots without a page error', async () => {
+  // Found by the share-link fuzz: uPlot's 2-D chart was rebuilt with no series and threw.
+  const page = await openPage(browser.context, `${site.url}#p=case1`);
+  await waitFinished(page);
+  await page.evaluate(() => {
+    history.replaceState(null, '', '#p=case1&off=0,1,2');
+    dispatchEvent(new HashChangeEvent('hashchange'));
+  });
+  // Let the page take the link and redraw (nothing to wait for: no run starts).
+  await page.waitForTimeout(500);
+  assert.deepEqual(page.problems, []);
+  // Switching the loops back on draws again.
+  const before = await currentRun(page);
+  await page.evaluate(() => { location.hash = '#p=case1'; });
+  await waitFinished(page, before);
+  const [xy] = await canvasInk(page, '[data-chart="traj-xy"] canvas', PALETTE);
+  assert.ok(xy && xy.colored > 0, `the x–y plot draws again: ${JSON.stringify(xy)}`);
+  assert.deepEqual(page.problems, []);
+  await page.close();
+});
+
 test('embed mode shows only the asked panels, without the controls, sized to its frame', async () => {
   const page = await openPage(browser.context, `${site.url}#p=case1&embed=trajectory,tracking`, { viewport: { width: 800, height: 520 } });
   await waitFinished(page);

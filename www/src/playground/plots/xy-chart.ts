@@ -107,7 +107,14 @@ export class XYChart {
   /** The run's paths are uPlot's series; a ghost run's are painted under them (drawClear). */
   draw(series: XYSeries[]): void {
     const main = series.filter((s) => !s.ghost);
-    if (main.length === 0 && !this.u) return; // nothing to draw yet (uPlot's 2-D mode needs a series)
+    if (main.length === 0) {
+      // Nothing to draw (every loop switched off, or no run yet): uPlot's 2-D mode needs a
+      // series, so the chart goes and the next run builds a new one.
+      this.destroy();
+      this.key = '';
+      this.host.dataset.ghosts = '0';
+      return;
+    }
     this.series = series;
     this.main = main;
     const key = JSON.stringify([main.map((s) => [s.label, s.color, s.dash, s.width]), theme().dark]);
