@@ -15,7 +15,7 @@ site: wasm-web www/node_modules
 	cd www && npm run build
 
 wasm-web:
-	python3 scripts/wasm.py web
+	python3 scripts/wasm.py web web-tune
 
 wasm-node:
 	python3 scripts/wasm.py nodejs nodejs-tune

@@ -19,6 +19,8 @@ import { byId } from './shared/dom';
 import { clone } from './shared/paths';
 import { applyPatch, decodeLink, diff, encodeLink, type Panel, type View } from './shared/share';
 import { Tabs, type TabName } from './shared/tabs';
+import { DEFAULT_TUNE, compactTune, parseTune, type TuneSettings } from './tune/tune-settings';
+import type { TuneView } from './tune/tune-view';
 
 const DEFAULT_PRESET = 'case1';
 
@@ -30,10 +32,16 @@ let writtenHash = '';
 let robust: Robustness | null = null;
 let linkMap: MapSettings | null = null; // map settings of the link, until the view exists
 let view: View | 'play' = 'play';
+// The Fair comparison view and its tuning module load only when its tab first opens.
+let tune: TuneView | null = null;
+let tuneLoading: Promise<void> | null = null;
+let tuneSettings: TuneSettings = DEFAULT_TUNE;
 
 const tabs = new Tabs((name: TabName) => {
   view = name;
   robust?.shown(name === 'robust');
+  if (name === 'tune') openTune();
+  tune?.shown(name === 'tune');
   if (play?.state) writeHash();
 });
 
@@ -41,9 +49,10 @@ const tabs = new Tabs((name: TabName) => {
 
 /** Reads the location hash; anything wrong is shown and the preset is used instead. */
 function loadFromHash(): { state: ReturnType<typeof presetState>; fromLink: boolean } {
-  const { state: link, problems, mapProblem } = decodeLink(location.hash, Object.keys(presets), DEFAULT_PRESET, parseMap);
+  const { state: link, problems, mapProblem, tuneProblem } = decodeLink(location.hash, Object.keys(presets), DEFAULT_PRESET, parseMap, parseTune);
   embed = link.embed;
   linkMap = link.map as MapSettings | null;
+  tuneSettings = (link.tune as TuneSettings | null) ?? DEFAULT_TUNE;
   view = link.view ?? 'play';
   let next = presetState(presets, link.preset);
   next.log = link.log;
@@ -64,6 +73,7 @@ function loadFromHash(): { state: ReturnType<typeof presetState>; fromLink: bool
   const lines = all.map(sentence);
   if (fatal.length) lines.push(`Showing the preset “${PRESET_LABELS[next.preset] ?? next.preset}” instead.`);
   if (mapProblem) lines.push(`${mapProblem[0].toUpperCase()}${mapProblem.slice(1)}; showing the default map settings instead.`);
+  if (tuneProblem) lines.push(`${tuneProblem[0].toUpperCase()}${tuneProblem.slice(1)}; showing the default tuning settings instead.`);
   if (lines.length > 0) showAlert(lines);
   else hideAlert();
   return { state: next, fromLink: fatal.length === 0 && (link.patch.length > 0 || link.off.length > 0) };
@@ -83,6 +93,7 @@ function linkHash(forEmbed: Panel[] | null = embed): string {
   return '#' + encodeLink({
     preset: state.preset, patch, off: [...state.off].sort(), log: state.log, logEst: state.logEst, embed: forEmbed,
     map: map ? compactMap(map) : null, view: full && view !== 'play' ? view : null,
+    tune: full ? compactTune(tune?.settings ?? tuneSettings) : null,
   });
 }
 
@@ -132,12 +143,35 @@ function baseInfo(): Base {
   };
 }
 
+/** Loads the Fair comparison view (and its wasm module) the first time its tab opens. */
+function openTune(): void {
+  if (embed || tuneLoading) return;
+  tuneLoading = import('./tune/tune-view').then(({ TuneView }) => {
+    tune = new TuneView({
+      base: baseInfo,
+      open: (s) => {
+        tabs.select('play');
+        play!.openScenario(s);
+      },
+      changed: (s) => {
+        tuneSettings = s;
+        writeHash();
+      },
+    }, tuneSettings);
+    tune.shown(tabs.current === 'tune');
+  }, (e: unknown) => {
+    tuneLoading = null;
+    showBanner('error', 'The Fair comparison view could not load', `${e instanceof Error ? e.message : String(e)}. Reload the page to try again.`);
+  });
+}
+
 function boot(first: { state: ReturnType<typeof presetState>; fromLink: boolean }): void {
   markEmbed(embed);
   play = new Playground(runner, presets, panelElements(embed), embed !== null, {
     changed: (now) => {
       linkChanged(now);
       robust?.baseChanged();
+      tune?.baseChanged();
     },
     coreVersion: () => coreVersion,
   });
@@ -177,6 +211,7 @@ function reloadFromHash(): void {
   document.body.classList.toggle('embed', embed !== null);
   play!.state = next.state;
   robust?.setSettings(linkMap ?? DEFAULT_MAP);
+  tune?.setSettings(tuneSettings);
   if (robust) tabs.select(view);
   play!.load(next.state, next.fromLink);
 }

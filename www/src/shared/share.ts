@@ -1,6 +1,6 @@
 // Share links: `#p=<preset>&c=<base64url JSON>&off=<loop indices>&log=1&loge=1&embed=<panels>`,
 // plus the robustness map: `m=<base64url JSON>` (its settings, when not the defaults) and
-// `view=robust` (the tab to open).
+// `view=robust` (the tab to open), and the Fair comparison's settings: `t=<base64url JSON>`.
 // `c` is a compact diff of the config from its preset: a list of [path, value] pairs. Objects
 // and same-length arrays are diffed member by member; anything else (a changed `type`, a loop
 // added) is replaced whole. JSON keeps every double exact, so the link reproduces the numbers.
@@ -27,9 +27,11 @@ export interface LinkState {
   map: unknown;
   /** The tab to show; null: the Playground. */
   view: View | null;
+  /** Fair comparison settings in their link form (checked by the `readTune` given); null: the defaults. */
+  tune?: unknown;
 }
 
-export const VIEWS = ['robust', 'about'] as const;
+export const VIEWS = ['robust', 'tune', 'about'] as const;
 export type View = (typeof VIEWS)[number];
 
 const MAX_HASH = 16384;
@@ -144,6 +146,7 @@ export function encodeLink(s: LinkState): string {
   if (s.logEst) parts.push('loge=1');
   if (s.embed) parts.push(`embed=${s.embed.join(',')}`);
   if (s.map !== null && s.map !== undefined) parts.push(`m=${b64urlEncode(JSON.stringify(s.map))}`);
+  if (s.tune !== null && s.tune !== undefined) parts.push(`t=${b64urlEncode(JSON.stringify(s.tune))}`);
   if (s.view) parts.push(`view=${s.view}`);
   return parts.join('&');
 }
@@ -153,19 +156,20 @@ export function encodeLink(s: LinkState): string {
  * shows it and falls back to the preset. Unknown presets are reported here; a patch that
  * does not validate is reported by the core later.
  */
-export function decodeLink(hash: string, presets: string[], fallback: string, readMap: (raw: unknown) => unknown = (x) => x): { state: LinkState; problems: string[]; mapProblem: string | null } {
-  const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null, map: null, view: null };
+export function decodeLink(hash: string, presets: string[], fallback: string, readMap: (raw: unknown) => unknown = (x) => x, readTune: (raw: unknown) => unknown = (x) => x): { state: LinkState; problems: string[]; mapProblem: string | null; tuneProblem: string | null } {
+  const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null, map: null, view: null, tune: null };
   const problems: string[] = [];
   let mapProblem: string | null = null;
+  let tuneProblem: string | null = null;
   const raw = hash.startsWith('#') ? hash.slice(1) : hash;
-  if (raw === '') return { state, problems, mapProblem };
+  if (raw === '') return { state, problems, mapProblem, tuneProblem };
   if (raw.length > MAX_HASH) {
     problems.push(`the link is too long (${raw.length} characters; at most ${MAX_HASH})`);
-    return { state, problems, mapProblem };
+    return { state, problems, mapProblem, tuneProblem };
   }
   const q = new URLSearchParams(raw);
   for (const key of q.keys()) {
-    if (!['p', 'c', 'off', 'log', 'loge', 'embed', 'm', 'view'].includes(key)) problems.push(`unknown link parameter "${key.slice(0, 40)}" ignored`);
+    if (!['p', 'c', 'off', 'log', 'loge', 'embed', 'm', 't', 'view'].includes(key)) problems.push(`unknown link parameter "${key.slice(0, 40)}" ignored`);
   }
   const p = q.get('p');
   if (p !== null) {
@@ -207,8 +211,17 @@ export function decodeLink(hash: string, presets: string[], fallback: string, re
       mapProblem = `the robustness map settings in the link could not be read (${e instanceof Error ? e.message : String(e)})`;
     }
   }
+  // So do the Fair comparison's.
+  const t = q.get('t');
+  if (t !== null) {
+    try {
+      state.tune = readTune(JSON.parse(b64urlDecode(t)));
+    } catch (e) {
+      tuneProblem = `the fair comparison settings in the link could not be read (${e instanceof Error ? e.message : String(e)})`;
+    }
+  }
   const view = q.get('view');
   if (view !== null && (VIEWS as readonly string[]).includes(view)) state.view = view as View;
   else if (view !== null) problems.push(`unknown link parameter "view=${view.slice(0, 20)}" ignored`);
-  return { state, problems, mapProblem };
+  return { state, problems, mapProblem, tuneProblem };
 }

@@ -5,7 +5,7 @@ import type { View } from './share';
 
 export type TabName = View | 'play';
 
-const TABS: Record<TabName, string> = { play: 'tab-play', robust: 'tab-robust', about: 'tab-about' };
+const TABS: Record<TabName, string> = { play: 'tab-play', robust: 'tab-robust', tune: 'tab-tune', about: 'tab-about' };
 
 export class Tabs {
   current: TabName = 'play';
