@@ -1,5 +1,5 @@
 // Accessibility and robustness of the page: axe-core (npm @axe-core/playwright) finds no
-// serious or moderate violation in the Playground, Robustness, About and embed views, in light
+// serious or moderate violation in the Playground, Robustness, Fair comparison, About and embed views, in light
 // and dark mode; the focus ring has ≥ 3:1 contrast; dark mode draws the plots in its palette;
 // failures (the wasm or a worker blocked, file://) show a banner within 5 s; the first-visit
 // tour can be followed, dismissed and is remembered.
@@ -42,6 +42,34 @@ for (const scheme of ['light', 'dark']) {
     await page.click('#tab-about');
     const about = await axeViolations(page);
     assert.deepEqual(about, [], `About: ${show(about)}`);
+    assert.deepEqual(page.problems, []);
+    await page.close();
+  });
+}
+
+// The Fair comparison view, its form, chart, results tables and claims: a short study (Case 1
+// with 5 s runs, 4 evaluations per loop) so that everything it shows exists.
+const TUNE_LINK = `#p=case1&c=${Buffer.from(JSON.stringify([['integrator.t_end', 5]])).toString('base64url')}&t=${Buffer.from(JSON.stringify({ evaluations: 4 })).toString('base64url')}&view=tune`;
+for (const scheme of ['light', 'dark']) {
+  test(`axe-core: no serious or moderate violations in the Fair comparison view, before and after a study (${scheme})`, async () => {
+    const page = await openPage(browser.context, null);
+    await page.emulateMedia({ colorScheme: scheme });
+    await page.goto(`${site.url}${TUNE_LINK}`);
+    await page.waitForFunction(() => document.getElementById('tune-status')?.dataset.state === 'idle', null, { timeout: 30_000 });
+    await page.waitForFunction(() => /evaluation/.test(document.getElementById('tune-summary').textContent));
+    const idle = await axeViolations(page);
+    assert.deepEqual(idle, [], `Fair comparison: ${show(idle)}`);
+    await page.fill('#tune-budget', '-1');
+    await page.waitForSelector('#tune-error');
+    const invalid = await axeViolations(page);
+    assert.deepEqual(invalid, [], `Fair comparison, a bad setting: ${show(invalid)}`);
+    await page.fill('#tune-budget', '1');
+    await page.waitForFunction(() => !document.getElementById('tune-error'));
+    await page.click('#tune-run');
+    await page.waitForFunction(() => document.getElementById('tune-status').dataset.state === 'finished', null, { timeout: 120_000 });
+    await page.evaluate(() => document.querySelectorAll('#tune-results details').forEach((d) => (d.open = true)));
+    const done = await axeViolations(page);
+    assert.deepEqual(done, [], `Fair comparison, results: ${show(done)}`);
     assert.deepEqual(page.problems, []);
     await page.close();
   });

@@ -64,7 +64,7 @@ function loopTable(l: LoopReport, index: number, r: TuneReport, base: Scenario):
   rows.push(h('tr', { 'data-metric': 'end' }, h('th', { scope: 'row' }, 'run'), h('td', {}, ''), h('td', { class: given.feasible ? '' : 'fail' }, endText(given)), h('td', {}, endText(tuned))));
   rows.push(h('tr', { 'data-metric': 'evaluation' }, h('th', { scope: 'row' }, 'found at evaluation'), h('td', {}, ''), h('td', {}, '1'), h('td', {}, tuned ? `${tuned.evaluation} of ${l.evaluations}` : '—')));
   const stop = l.stop === 'stopped' ? 'stopped by Cancel (best so far kept)' : l.stop === 'converged' ? 'the swarm converged' : l.stop === 'evaluations' ? 'all evaluations used' : String(l.stop);
-  return h('div', { class: 'table-scroll tune-loop', 'data-loop': l.id, 'data-stop': String(l.stop), 'data-evaluations': l.evaluations },
+  return h('div', { class: 'table-scroll tune-loop', tabindex: 0, role: 'region', 'aria-label': `${l.id}: given and tuned gains and metrics, scrollable`, 'data-loop': l.id, 'data-stop': String(l.stop), 'data-evaluations': l.evaluations },
     h('table', {},
       h('caption', {}, `${l.id}: ${l.evaluations} evaluation(s), ${stop}.`, l.infeasible ? h('strong', { class: 'fail' }, ` ${l.infeasible}`) : null),
       h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'quantity'), h('th', { scope: 'col' }, 'unit'), h('th', { scope: 'col' }, 'given gains'), h('th', { scope: 'col' }, 'tuned gains'))),
@@ -87,7 +87,7 @@ function claimsTable(r: TuneReport): HTMLElement {
   const given = c.given ?? [];
   const tuned = c.tuned ?? [];
   const numbers = [...new Set([...given, ...tuned].map((x) => x.number))].sort((a, b) => a - b);
-  return h('div', { class: 'table-scroll' }, h('table', { class: 'tune-claims', 'data-table': 'tune-claims' },
+  return h('div', { class: 'table-scroll', tabindex: 0, role: 'region', 'aria-label': 'claims with given and tuned gains, scrollable' }, h('table', { class: 'tune-claims', 'data-table': 'tune-claims' },
     h('caption', {}, `The paper’s claims (SPEC 6) on case ${c.case}, with the given gains and with every loop tuned (claim 5 compares case 2 with case 1, each loop keeping its gains).`),
     h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'claim'), h('th', { scope: 'col' }, 'given gains'), h('th', { scope: 'col' }, 'tuned gains'))),
     h('tbody', {}, ...numbers.map((n) => {
