@@ -55,8 +55,9 @@ export class TuneStudy {
     if (this.over || this.stopped) return;
     this.stopped = true;
     this.tuner.stop();
-    // Jobs not yet handed out are dropped with the rest; the busy workers' results are ignored.
-    this.queue = [];
+    // Loop jobs not yet sent are dropped as the Tuner dropped them (the busy workers' results
+    // are ignored); a claims check it still waits for must run.
+    this.queue = this.queue.filter((j) => j.kind === 'claims');
     this.pump();
   }
 
@@ -86,8 +87,16 @@ export class TuneStudy {
       this.out++;
     }
     if (this.tuner.finished) {
-      const files = this.tuner.files();
-      const report = this.tuner.report();
+      let files: TuneFiles;
+      let report: TuneReport;
+      try {
+        files = this.tuner.files();
+        report = this.tuner.report();
+      } catch (e) {
+        // Stopped before the first loop's given run set the budget: nothing to keep.
+        this.fail(e instanceof Error ? e.message : String(e));
+        return;
+      }
       this.end();
       this.on.done(files, report);
     } else if (this.out === 0 && this.queue.length === 0 && this.idle.length === this.workers.length) {

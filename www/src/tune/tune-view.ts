@@ -205,10 +205,13 @@ export class TuneView {
         done: (files, report) => this.finished(run, files, report),
         failed: (message) => {
           if (this.run !== run) return;
+          const stopped = run.study?.stopped ?? false;
           run.study = null;
           this.buttons();
           this.showIssue(message);
-          this.setStatus('error', `The study could not run: ${message}`);
+          this.setStatus('error', stopped
+            ? `Cancelled before the first loop’s run at its given gains set the budget: there is no best so far to keep (${message}).`
+            : `The study could not run: ${message}`);
         },
       });
     } catch (e) {
