@@ -1,0 +1,107 @@
+// The single-file build (issue #9): www/dist/rov-sim.html with everything inlined — the JS and
+// CSS (vite-plugin-singlefile), both workers (blob: URLs of their inlined bundles,
+// core/spawn-inline.ts), the wasm core (gzip + base64, core/wasm-module-inline.ts) and the
+// boot check. It works opened from file://, uploaded to an LMS, and in an iframe with
+// sandbox="allow-scripts" (an opaque origin, where nothing can be fetched). Its CSP keeps the
+// served site's spirit: only these exact inline scripts and style run (sha-256 hashes), workers
+// only from blob:, wasm may compile, nothing is fetched.
+import { createHash } from 'node:crypto';
+import { readFileSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { gzipSync } from 'node:zlib';
+import type { Plugin } from 'vite';
+import { viteSingleFile } from 'vite-plugin-singlefile';
+
+const WWW = join(dirname(fileURLToPath(import.meta.url)), '..');
+const CORE = join(WWW, 'src', 'core');
+const SWAPS: Record<string, string> = {
+  [join(CORE, 'spawn.ts')]: join(CORE, 'spawn-inline.ts'),
+  [join(CORE, 'wasm-module.ts')]: join(CORE, 'wasm-module-inline.ts'),
+};
+const VIRTUAL = 'virtual:rov-wasm';
+const GLUE_URL = "new URL('rov_sim_bg.wasm', import.meta.url)";
+/** The issue's weight budget for the single file, gzip-compressed. */
+export const BUDGET_GZIP = 300 * 1024;
+export const OUT = 'rov-sim.html';
+
+/**
+ * The sources the single file uses instead of the served site's (page and workers): the
+ * inlining spawn/wasm modules, the inlined wasm, and a wasm-bindgen glue that never fetches
+ * its .wasm (it is always handed the compiled module; its default URL would be inlined too).
+ */
+export function singleSources(): Plugin {
+  return {
+    name: 'rov-single-sources',
+    enforce: 'pre',
+    async resolveId(source, importer, options) {
+      if (source === VIRTUAL) return '\0' + VIRTUAL;
+      if (!importer || !source.startsWith('.')) return null;
+      const r = await this.resolve(source, importer, { ...options, skipSelf: true });
+      return r && SWAPS[r.id] ? SWAPS[r.id] : null;
+    },
+    load(id) {
+      if (id !== '\0' + VIRTUAL) return null;
+      const wasm = readFileSync(join(WWW, 'pkg', 'rov_sim_bg.wasm'));
+      const gz = gzipSync(wasm, { level: 9 });
+      return `export const WASM_GZIP_BASE64 = ${JSON.stringify(gz.toString('base64'))};`;
+    },
+    transform(code, id) {
+      if (!id.replace(/\\/g, '/').endsWith('/pkg/rov_sim.js')) return null;
+      if (!code.includes(GLUE_URL)) this.error(`the wasm-bindgen glue no longer contains ${GLUE_URL}: update build/single-file.ts`);
+      return code.replace(GLUE_URL, "(() => { throw new Error('rov-sim.html hands the core its compiled module'); })()");
+    },
+  };
+}
+
+const sha256 = (text: string): string => `'sha256-${createHash('sha256').update(text, 'utf8').digest('base64')}'`;
+
+/** Inlines the boot check, then (after vite-plugin-singlefile) adds the CSP and renames. */
+function finish(): Plugin {
+  return {
+    name: 'rov-single-finish',
+    enforce: 'post',
+    transformIndexHtml: {
+      order: 'post',
+      handler: (html) => html.replace('<script src="./boot-check.js" defer></script>',
+        `<script>${readFileSync(join(WWW, 'public', 'boot-check.js'), 'utf8').trim()}</script>`),
+    },
+    generateBundle: {
+      order: 'post',
+      handler(_options, bundle) {
+        const page = bundle['index.html'];
+        if (!page || page.type !== 'asset') this.error('no index.html to turn into the single file');
+        const left = Object.keys(bundle).filter((k) => k !== 'index.html');
+        if (left.length) this.error(`not inlined in ${OUT}: ${left.join(', ')}`);
+        let html = String(page.source);
+        const scripts = [...html.matchAll(/<script\b[^>]*>([\s\S]*?)<\/script>/g)].map((m) => m[1]).filter((s) => s.length > 0);
+        const styles = [...html.matchAll(/<style\b[^>]*>([\s\S]*?)<\/style>/g)].map((m) => m[1]);
+        if (/<script\b[^>]*\bsrc=/.test(html) || /<link\b[^>]*rel="stylesheet"/.test(html)) this.error(`${OUT} still refers to a script or stylesheet file`);
+        const csp = [
+          "default-src 'none'",
+          `script-src ${scripts.map(sha256).join(' ')} 'wasm-unsafe-eval'`,
+          'worker-src blob:',
+          `style-src ${styles.map(sha256).join(' ')}`,
+          'img-src data: blob:',
+          "connect-src 'none'",
+          "object-src 'none'",
+          "base-uri 'none'",
+          "form-action 'none'",
+        ].join('; ');
+        html = html.replace('<meta charset="utf-8">', `<meta charset="utf-8">\n  <meta http-equiv="Content-Security-Policy" content="${csp}">`);
+        delete bundle['index.html'];
+        this.emitFile({ type: 'asset', fileName: OUT, source: html });
+        const raw = Buffer.byteLength(html);
+        const gz = gzipSync(html, { level: 9 }).length;
+        const kb = (n: number) => `${(n / 1024).toFixed(1)} KiB`;
+        const verdict = gz <= BUDGET_GZIP ? 'within' : 'OVER';
+        console.log(`\n${OUT}: ${kb(raw)} raw, ${kb(gz)} gzip (level 9): ${verdict} the ${kb(BUDGET_GZIP)} budget`);
+      },
+    },
+  };
+}
+
+/** Every plugin of the single-file build, in order. */
+export function singleFile(): Plugin[] {
+  return [singleSources(), viteSingleFile({ removeViteModuleLoader: true }), finish()];
+}
