@@ -4,7 +4,7 @@
 // dist/rov-sim.html, with everything inlined (build/single-file.ts, issue #9).
 import { defineConfig, type Plugin } from 'vite';
 import { renderTemplates } from './build/equations.mjs';
-import { singleFile, singleSources } from './build/single-file';
+import { singleFile, singleSources } from './build/single-file.mjs';
 
 // A Content-Security-Policy for the built page only (the dev server injects inline scripts).
 // Defence in depth for share links: nothing but our own files may run, and wasm may compile.

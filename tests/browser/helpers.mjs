@@ -194,3 +194,31 @@ export async function axeViolations(page, { include = null, exclude = [] } = {})
     .filter((v) => ['critical', 'serious', 'moderate'].includes(v.impact))
     .map((v) => ({ id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.slice(0, 5).map((n) => n.target.join(' ')) }));
 }
+
+/**
+ * A course page on its own port (a second origin; issue #9's embed tests): host.html frames
+ * `?src=` (with `&sandbox=`, `&w=`, `&h=` for the iframe), records every message from the
+ * frame in `window.got`, and `window.send(m)` posts one to it. Returns { url, dir, close }.
+ */
+export async function startHost() {
+  const dir = mkdtempSync(join(tmpdir(), 'rov-host-'));
+  writeFileSync(join(dir, 'index.html'), HOST_PAGE);
+  const { startServer } = await import(new URL('../../www/serve.mjs', import.meta.url).href);
+  const s = await startServer(dir, 0);
+  return { ...s, dir, close: async () => { await s.close(); rmSync(dir, { recursive: true, force: true }); } };
+}
+
+export const HOST_PAGE = `<!doctype html><html><head><meta charset="utf-8"><title>course page</title><link rel="icon" href="data:,">
+<style>body{margin:0}iframe{border:0;display:block}</style></head><body>
+<iframe id="f" title="rov-sim embed"></iframe>
+<script>
+const q = new URLSearchParams(location.search);
+const f = document.getElementById('f');
+if (q.has('sandbox')) f.setAttribute('sandbox', q.get('sandbox'));
+f.width = q.get('w') || '800';
+f.height = q.get('h') || '600';
+window.got = [];
+addEventListener('message', (e) => { if (e.source === f.contentWindow) window.got.push(e.data); });
+window.send = (m) => f.contentWindow.postMessage(m, '*');
+f.src = q.get('src');
+</script></body></html>`;

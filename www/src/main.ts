@@ -5,6 +5,8 @@ import type { Scenario } from '../pkg/rov_sim.js';
 // The boot check (public/boot-check.js) looks for this: the module started.
 document.documentElement.dataset.app = 'started';
 import { Runner } from './core/runner';
+import { EmbedControls } from './embed/controls';
+import { checkOrigin, HostApi } from './embed/host-api';
 import { markEmbed, panelElements } from './embed/layout';
 import { PRESET_LABELS } from './shared/describe';
 import { fillAbout } from './about/about';
@@ -26,6 +28,10 @@ let presets: Record<string, Scenario> = {};
 let coreVersion = '';
 let play: Playground | null = null;
 let embed: Panel[] | null = null;
+let embedPaths: string[] = []; // `&controls=` (issue #9)
+let hostOrigin: string | null = null; // `&origin=`
+let sliders: EmbedControls | null = null;
+let api: HostApi | null = null;
 let writtenHash = '';
 let robust: Robustness | null = null;
 let linkMap: MapSettings | null = null; // map settings of the link, until the view exists
@@ -43,6 +49,8 @@ const tabs = new Tabs((name: TabName) => {
 function loadFromHash(): { state: ReturnType<typeof presetState>; fromLink: boolean } {
   const { state: link, problems, mapProblem } = decodeLink(location.hash, Object.keys(presets), DEFAULT_PRESET, parseMap);
   embed = link.embed;
+  embedPaths = link.controls ?? [];
+  hostOrigin = link.origin ?? null;
   linkMap = link.map as MapSettings | null;
   view = link.view ?? 'play';
   let next = presetState(presets, link.preset);
@@ -83,6 +91,7 @@ function linkHash(forEmbed: Panel[] | null = embed): string {
   return '#' + encodeLink({
     preset: state.preset, patch, off: [...state.off].sort(), log: state.log, logEst: state.logEst, embed: forEmbed,
     map: map ? compactMap(map) : null, view: full && view !== 'play' ? view : null,
+    controls: full ? [] : embedPaths, origin: full ? null : hostOrigin,
   });
 }
 
@@ -163,7 +172,52 @@ function boot(first: { state: ReturnType<typeof presetState>; fromLink: boolean 
       tabs.select('play');
       tour.show(0, true);
     });
-  } else byId('embed-h1').textContent = `rov-sim: ${play.title()}`;
+  } else {
+    byId('embed-h1').textContent = `rov-sim: ${play.title()}`;
+    sliders = new EmbedControls(byId('embed-controls'), embedPaths, () => play!.state.config, (phase) => play!.externalEdit(phase));
+    if (sliders.problems.length) showAlert(sliders.problems.map(sentence));
+  }
+  if (window.parent !== window) startApi();
+}
+
+/** The host-page API (issue #9), in any frame: the page around it may drive it. */
+function startApi(): void {
+  let origin: string | null = null;
+  try {
+    origin = hostOrigin === null ? null : checkOrigin(hostOrigin);
+  } catch (e) {
+    showAlert([sentence(`${e instanceof Error ? e.message : String(e)}; the page around this embed cannot drive it`)]);
+    return;
+  }
+  const p = play!;
+  api = new HostApi({
+    version: coreVersion, presets, controls: sliders?.paths ?? [],
+    preset: () => p.state.preset,
+    config: () => p.state.config,
+    setConfig(config) {
+      p.state.config = config;
+      p.state.off = new Set([...p.state.off].filter((i) => i < config.loops.length));
+      sliders?.sync();
+      return p.externalEdit('commit', true);
+    },
+    loadPreset(name) {
+      const next = presetState(presets, name);
+      next.log = p.state.log;
+      next.logEst = p.state.logEst;
+      p.load(next, false);
+      sliders?.sync();
+      return runner.current;
+    },
+    rerun() {
+      p.requestRun(true);
+      return runner.current;
+    },
+    latest: () => p.latest,
+    claimsFor: () => p.claimsFor(),
+    claims: (c, reading) => runner.claims(c, reading),
+    hash: () => linkHash(),
+  }, origin);
+  api.ready();
 }
 
 function reloadFromHash(): void {
@@ -179,6 +233,7 @@ function reloadFromHash(): void {
   robust?.setSettings(linkMap ?? DEFAULT_MAP);
   if (robust) tabs.select(view);
   play!.load(next.state, next.fromLink);
+  sliders?.sync();
 }
 
 // public/boot-check.js found the browser lacking (and said so): start nothing.
@@ -207,13 +262,27 @@ const runner = new Runner({
     fillAbout(version);
     boot(loadFromHash());
   },
-  validated: (msg) => play?.validated(msg),
-  chunk: (run, index) => play?.chunk(run, index),
-  result: (msg) => play?.result(msg),
-  claims: () => play?.showClaims(),
+  validated: (msg) => {
+    play?.validated(msg);
+    api?.validated(msg);
+  },
+  chunk: (run, index) => {
+    play?.chunk(run, index);
+    api?.chunk(run);
+  },
+  result: (msg) => {
+    play?.result(msg);
+    api?.result(msg);
+  },
+  claims: (key, report) => {
+    play?.showClaims();
+    api?.claims(key, report);
+  },
   error: (message, forRun) => {
-    if (forRun && play) play.failed(message);
-    else coreFailed(message);
+    if (forRun && play) {
+      play.failed(message);
+      api?.runFailed(runner.current, message);
+    } else coreFailed(message);
   },
 });
 

@@ -130,6 +130,33 @@ export class Playground {
     return this.edits?.title() ?? PRESET_LABELS[this.state.preset] ?? this.state.preset;
   }
 
+  /**
+   * An edit made outside the form (an embed's sliders, the host page's `set`; issue #9) to
+   * `state.config`: shown in the form once committed, one undo step, run. `force`: run even
+   * when the configuration is unchanged. Returns the run's number.
+   */
+  externalEdit(phase: EditPhase, force = false): number {
+    this.fromLink = false;
+    if (phase === 'commit') {
+      this.controls.render();
+      this.edits.commit();
+    }
+    this.livePhase = phase;
+    this.requestRun(force, phase === 'commit');
+    this.livePhase = 'commit';
+    return this.runner.current;
+  }
+
+  /** The last finished run (null before the first). */
+  get latest(): RunResult | null {
+    return this.lastResult;
+  }
+
+  /** Which paper case the claims are checked for (the preset's), and in which reading. */
+  claimsFor(): [1 | 2, Compensation] {
+    return [this.state.preset === 'case2' ? 2 : 1, this.controls.reading() ?? 'literal'];
+  }
+
   private restore(s: Snapshot, _what: string): void {
     this.state.preset = s.preset;
     this.state.config = s.config;
@@ -216,8 +243,7 @@ export class Playground {
 
   showClaims(): void {
     if (!this.claimsShown) return; // an embed without the claims panel does not compute them
-    const c = this.state.preset === 'case2' ? 2 : 1;
-    const reading: Compensation = this.controls.reading() ?? 'literal';
+    const [c, reading] = this.claimsFor();
     showClaims(this.runner.claims(c, reading), c, reading);
   }
 

@@ -27,6 +27,10 @@ export interface LinkState {
   map: unknown;
   /** The tab to show; null: the Playground. */
   view: View | null;
+  /** Config paths an embed shows sliders for (`&controls=a.b,c.d`, issue #9); [] none. */
+  controls?: string[];
+  /** The only origin an embed takes messages from and answers (`&origin=`); null: any parent. */
+  origin?: string | null;
 }
 
 export const VIEWS = ['robust', 'about'] as const;
@@ -145,6 +149,8 @@ export function encodeLink(s: LinkState): string {
   if (s.embed) parts.push(`embed=${s.embed.join(',')}`);
   if (s.map !== null && s.map !== undefined) parts.push(`m=${b64urlEncode(JSON.stringify(s.map))}`);
   if (s.view) parts.push(`view=${s.view}`);
+  if (s.controls && s.controls.length > 0) parts.push(`controls=${s.controls.map(encodeURIComponent).join(',')}`);
+  if (s.origin) parts.push(`origin=${encodeURIComponent(s.origin)}`);
   return parts.join('&');
 }
 
@@ -154,7 +160,7 @@ export function encodeLink(s: LinkState): string {
  * does not validate is reported by the core later.
  */
 export function decodeLink(hash: string, presets: string[], fallback: string, readMap: (raw: unknown) => unknown = (x) => x): { state: LinkState; problems: string[]; mapProblem: string | null } {
-  const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null, map: null, view: null };
+  const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null, map: null, view: null, controls: [], origin: null };
   const problems: string[] = [];
   let mapProblem: string | null = null;
   const raw = hash.startsWith('#') ? hash.slice(1) : hash;
@@ -165,7 +171,7 @@ export function decodeLink(hash: string, presets: string[], fallback: string, re
   }
   const q = new URLSearchParams(raw);
   for (const key of q.keys()) {
-    if (!['p', 'c', 'off', 'log', 'loge', 'embed', 'm', 'view'].includes(key)) problems.push(`unknown link parameter "${key.slice(0, 40)}" ignored`);
+    if (!['p', 'c', 'off', 'log', 'loge', 'embed', 'm', 'view', 'controls', 'origin'].includes(key)) problems.push(`unknown link parameter "${key.slice(0, 40)}" ignored`);
   }
   const p = q.get('p');
   if (p !== null) {
@@ -207,6 +213,11 @@ export function decodeLink(hash: string, presets: string[], fallback: string, re
       mapProblem = `the robustness map settings in the link could not be read (${e instanceof Error ? e.message : String(e)})`;
     }
   }
+  // Embed sliders and the host's origin: checked where they are used (embed/controls.ts says
+  // which paths name no parameter; embed/host-api.ts which origin is not one).
+  const controls = q.get('controls');
+  if (controls !== null) state.controls = [...new Set(controls.split(',').filter((x) => x !== ''))].slice(0, 12);
+  state.origin = q.get('origin');
   const view = q.get('view');
   if (view !== null && (VIEWS as readonly string[]).includes(view)) state.view = view as View;
   else if (view !== null) problems.push(`unknown link parameter "view=${view.slice(0, 20)}" ignored`);

@@ -10,12 +10,12 @@ import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gzipSync } from 'node:zlib';
-import type { Plugin } from 'vite';
 import { viteSingleFile } from 'vite-plugin-singlefile';
 
 const WWW = join(dirname(fileURLToPath(import.meta.url)), '..');
 const CORE = join(WWW, 'src', 'core');
-const SWAPS: Record<string, string> = {
+/** @type {Record<string, string>} */
+const SWAPS = {
   [join(CORE, 'spawn.ts')]: join(CORE, 'spawn-inline.ts'),
   [join(CORE, 'wasm-module.ts')]: join(CORE, 'wasm-module-inline.ts'),
 };
@@ -30,7 +30,8 @@ export const OUT = 'rov-sim.html';
  * inlining spawn/wasm modules, the inlined wasm, and a wasm-bindgen glue that never fetches
  * its .wasm (it is always handed the compiled module; its default URL would be inlined too).
  */
-export function singleSources(): Plugin {
+/** @returns {import('vite').Plugin} */
+export function singleSources() {
   return {
     name: 'rov-single-sources',
     enforce: 'pre',
@@ -54,16 +55,18 @@ export function singleSources(): Plugin {
   };
 }
 
-const sha256 = (text: string): string => `'sha256-${createHash('sha256').update(text, 'utf8').digest('base64')}'`;
+/** @param {string} text */
+const sha256 = (text) => `'sha256-${createHash('sha256').update(text, 'utf8').digest('base64')}'`;
 
 /** Inlines the boot check, then (after vite-plugin-singlefile) adds the CSP and renames. */
-function finish(): Plugin {
+/** @returns {import('vite').Plugin} */
+function finish() {
   return {
     name: 'rov-single-finish',
     enforce: 'post',
     transformIndexHtml: {
       order: 'post',
-      handler: (html) => html.replace('<script src="./boot-check.js" defer></script>',
+      handler: (/** @type {string} */ html) => html.replace('<script src="./boot-check.js" defer></script>',
         `<script>${readFileSync(join(WWW, 'public', 'boot-check.js'), 'utf8').trim()}</script>`),
     },
     generateBundle: {
@@ -93,7 +96,7 @@ function finish(): Plugin {
         this.emitFile({ type: 'asset', fileName: OUT, source: html });
         const raw = Buffer.byteLength(html);
         const gz = gzipSync(html, { level: 9 }).length;
-        const kb = (n: number) => `${(n / 1024).toFixed(1)} KiB`;
+        const kb = (/** @type {number} */ n) => `${(n / 1024).toFixed(1)} KiB`;
         const verdict = gz <= BUDGET_GZIP ? 'within' : 'OVER';
         console.log(`\n${OUT}: ${kb(raw)} raw, ${kb(gz)} gzip (level 9): ${verdict} the ${kb(BUDGET_GZIP)} budget`);
       },
@@ -102,6 +105,7 @@ function finish(): Plugin {
 }
 
 /** Every plugin of the single-file build, in order. */
-export function singleFile(): Plugin[] {
+/** @returns {import('vite').PluginOption[]} */
+export function singleFile() {
   return [singleSources(), viteSingleFile({ removeViteModuleLoader: true }), finish()];
 }

@@ -1,0 +1,197 @@
+// Course-page embeds (issue #9): a host page on a second local port drives an embed over
+// postMessage — (a) the served site in a plain iframe, (b) the single file rov-sim.html from
+// file:// (host page from file:// too), (c) rov-sim.html in <iframe sandbox="allow-scripts">
+// (an opaque origin). Each draws; `set` + `run` change the result, which equals the native
+// CLI's metrics.json for the same configuration bit for bit; `&controls=` sliders appear and
+// re-run; foreign, malformed, oversized and unknown messages change nothing and raise no error.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { DIST, HOST_PAGE, PALETTE, canvasInk, launch, openPage, requirePrerequisites, runNative, startHost, startSite } from './helpers.mjs';
+
+let site, host, browser, fileHost;
+const SINGLE = join(DIST, 'rov-sim.html');
+
+before(async () => {
+  requirePrerequisites();
+  if (!existsSync(SINGLE)) throw new Error(`no ${SINGLE}: run make site`);
+  site = await startSite();
+  host = await startHost();
+  fileHost = mkdtempSync(join(tmpdir(), 'rov-file-host-'));
+  writeFileSync(join(fileHost, 'index.html'), HOST_PAGE);
+  browser = await launch();
+});
+
+after(async () => {
+  await browser?.close();
+  await host?.close();
+  await site?.close();
+  if (fileHost) rmSync(fileHost, { recursive: true, force: true });
+});
+
+const VARIANTS = {
+  a: { name: 'the served site in a plain iframe', src: () => `${site.url}index.html`, sandbox: null, hostUrl: () => host.url },
+  b: { name: 'rov-sim.html from file://', src: () => pathToFileURL(SINGLE).href, sandbox: null, hostUrl: () => pathToFileURL(join(fileHost, 'index.html')).href },
+  c: { name: 'rov-sim.html in sandbox="allow-scripts"', src: () => `${site.url}rov-sim.html`, sandbox: 'allow-scripts', hostUrl: () => host.url },
+};
+
+/** Opens the host page framing variant `v` with `hash`; waits for `ready` and the first result. */
+async function openEmbed(v, hash, { w = 800, h = 600 } = {}) {
+  const q = new URLSearchParams({ src: `${v.src()}#${hash}`, w: String(w), h: String(h) });
+  if (v.sandbox !== null) q.set('sandbox', v.sandbox);
+  const page = await openPage(browser.context, `${v.hostUrl()}?${q}`, { viewport: { width: w + 40, height: h + 40 } });
+  page.warnings = [];
+  page.on('console', (m) => {
+    if (m.type() === 'warning') page.warnings.push(m.text());
+  });
+  await page.waitForFunction(() => window.got.some((m) => m.type === 'ready') && window.got.some((m) => m.type === 'result'), null, { timeout: 60_000, polling: 50 });
+  const frame = page.frames().find((f) => f !== page.mainFrame());
+  return { page, frame };
+}
+
+let seq = 0;
+/** Sends `msg` with a fresh id; resolves to the first reply of one of `types` carrying that id. */
+async function ask(page, msg, types = ['result', 'error', 'claims', 'state']) {
+  const id = `t${++seq}`;
+  await page.evaluate((m) => window.send(m), { rovSim: 1, ...msg, id });
+  const h = await page.waitForFunction(({ id, types }) => window.got.find((m) => m.id === id && types.includes(m.type)), { id, types }, { timeout: 60_000, polling: 50 });
+  return h.jsonValue();
+}
+
+const messages = (page) => page.evaluate(() => window.got);
+
+/** The embed's result equals the CLI's metrics.json for the scenario it ran, bit for bit. */
+function assertEqualsCli(result) {
+  const native = runNative(result.scenario).metrics;
+  assert.deepEqual(result.metrics, native.loops);
+  assert.deepEqual(result.scenario, native.scenario);
+  assert.ok(result.metrics.length >= 1 && Object.keys(result.metrics[0]).length >= 10, 'a result with real metrics');
+}
+
+async function assertDraws(frame) {
+  const ink = await canvasInk(frame, '.host canvas', PALETTE);
+  assert.ok(ink.length >= 4, `only ${ink.length} plots`);
+  for (const c of ink) assert.ok(c.colored > 200, `${c.name}: only ${c.colored} pixels in a loop colour`);
+}
+
+for (const [key, v] of Object.entries(VARIANTS)) {
+  test(`(${key}) ${v.name}: draws; set + run change the result, equal to the CLI's bit for bit`, async () => {
+    const { page, frame } = await openEmbed(v, 'p=case1&embed=trajectory,tracking');
+    try {
+      await assertDraws(frame);
+      const ready = (await messages(page)).find((m) => m.type === 'ready');
+      assert.equal(ready.rovSim, 1);
+      assert.ok(ready.presets.includes('case1') && ready.presets.includes('case2'), ready.presets.join());
+      const first = (await messages(page)).find((m) => m.type === 'result');
+      assertEqualsCli(first);
+      const set = await ask(page, { type: 'set', changes: [['plant.model_error', 0.25], ['disturbance.scale', 1.5]] });
+      assert.equal(set.type, 'result', JSON.stringify(set).slice(0, 300));
+      const run = await ask(page, { type: 'run' });
+      assert.equal(run.type, 'result');
+      assert.equal(run.scenario.plant.model_error, 0.25);
+      assert.equal(run.scenario.disturbance.scale, 1.5);
+      assert.notDeepEqual(run.metrics, first.metrics, 'the edit changed the metrics');
+      assert.deepEqual(run.metrics, set.metrics, 'a re-run of the same config gives the same numbers');
+      assertEqualsCli(run);
+      // getMetrics answers the last run; getState the link that reproduces it.
+      const again = await ask(page, { type: 'getMetrics' });
+      assert.deepEqual(again.metrics, run.metrics);
+      const state = await ask(page, { type: 'getState' });
+      assert.match(state.hash, /^#p=case1&c=/);
+      // A value the core refuses: an error naming the field, in the core's words.
+      const bad = await ask(page, { type: 'set', changes: [['integrator.dt', -1]] });
+      assert.equal(bad.type, 'error');
+      assert.equal(bad.path, 'integrator.dt');
+      assert.ok(bad.message.length > 5, bad.message);
+      // Statuses went running → finished for the runs asked for.
+      const statuses = (await messages(page)).filter((m) => m.type === 'status' && m.id === run.id).map((m) => m.state);
+      assert.deepEqual([statuses[0], statuses.at(-1)], ['running', 'finished']);
+      assert.deepEqual(page.problems, []);
+    } finally {
+      await page.close();
+    }
+  });
+}
+
+test('(c) &controls= shows sliders for just those parameters, and moving one re-runs', async () => {
+  const v = VARIANTS.c;
+  const { page, frame } = await openEmbed(v, `p=case1&embed=trajectory,tracking&controls=plant.model_error,disturbance.scale,no.such.field&origin=${encodeURIComponent(host.url.replace(/\/$/, ''))}`);
+  try {
+    const ready = (await messages(page)).find((m) => m.type === 'ready');
+    assert.deepEqual(ready.controls, ['plant.model_error', 'disturbance.scale']);
+    const sliders = frame.locator('#embed-controls input[type="range"]');
+    assert.equal(await sliders.count(), 2);
+    assert.match(await frame.textContent('#link-alert'), /no\.such\.field/);
+    const labels = await frame.$$eval('#embed-controls label', (els) => els.map((e) => e.textContent));
+    assert.ok(/model error/.test(labels[0]) && /scale/.test(labels[1]), labels.join(' | '));
+    const before = (await messages(page)).filter((m) => m.type === 'result').length;
+    // Move the model-error slider to its far end and release it, as a drag does.
+    await sliders.nth(0).evaluate((el) => {
+      el.value = el.max;
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+      el.dispatchEvent(new Event('change', { bubbles: true }));
+    });
+    const h = await page.waitForFunction((n) => {
+      const rs = window.got.filter((m) => m.type === 'result');
+      return rs.length > n && rs.at(-1).scenario.plant.model_error === 2 ? rs.at(-1) : null;
+    }, before, { timeout: 60_000, polling: 50 });
+    const result = await h.jsonValue();
+    assert.equal(await frame.textContent('#embed-controls output'), '2');
+    assertEqualsCli(result);
+    assert.deepEqual(page.problems, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test('(a, c) messages from elsewhere, malformed, oversized or unknown change nothing and raise no error', async () => {
+  for (const v of [VARIANTS.a, VARIANTS.c]) {
+    const { page, frame } = await openEmbed(v, 'p=case1&embed=trajectory');
+    try {
+      const hashBefore = (await ask(page, { type: 'getState' })).hash;
+      const count = (await messages(page)).length;
+      const hostile = [
+        'hello', 42, null, [1, 2], { rovSim: 2, type: 'run' }, { rovSim: 1 }, { rovSim: 1, type: 'explode' },
+        { rovSim: 1, type: 'run', id: { no: 1 } }, { type: 'set', changes: [['plant.model_error', 0.9]] },
+        { rovSim: 1, type: 'set', changes: [['plant.model_error', 0.9]], pad: 'x'.repeat(70 * 1024) },
+      ];
+      for (const m of hostile) await page.evaluate((m) => window.send(m), m);
+      // From another window than the parent: a sibling frame of another origin.
+      await page.evaluate((src) => new Promise((resolve) => {
+        const g = document.createElement('iframe');
+        g.srcdoc = `<script>parent.frames[0].postMessage({ rovSim: 1, type: 'set', changes: [['plant.model_error', 0.9]] }, '*');<\/script>`;
+        g.onload = resolve;
+        document.body.append(g);
+      }), null);
+      await page.waitForTimeout(1500);
+      assert.equal((await messages(page)).length, count, 'no reply, no run');
+      assert.equal((await ask(page, { type: 'getState' })).hash, hashBefore);
+      assert.equal(await frame.getAttribute('#status', 'data-run'), '1');
+      assert.ok(page.warnings.filter((w) => w.includes('rov-sim embed: message ignored')).length >= hostile.length, page.warnings.join('\n'));
+      assert.deepEqual(page.problems, []);
+    } finally {
+      await page.close();
+    }
+  }
+  // &origin= names another origin than the page's: the page's requests are ignored.
+  const { page, frame } = await (async () => {
+    const q = new URLSearchParams({ src: `${site.url}rov-sim.html#p=case1&embed=trajectory&origin=https://lms.example.edu`, sandbox: 'allow-scripts' });
+    const p = await openPage(browser.context, `${host.url}?${q}`);
+    await p.waitForFunction(() => document.querySelector('iframe').contentWindow && true);
+    const f = p.frames().find((x) => x !== p.mainFrame());
+    await f.waitForFunction(() => document.getElementById('status')?.dataset.run === '1', null, { timeout: 60_000, polling: 50 });
+    return { page: p, frame: f };
+  })();
+  try {
+    await page.evaluate(() => window.send({ rovSim: 1, type: 'set', changes: [['plant.model_error', 0.9]] }));
+    await page.waitForTimeout(1500);
+    assert.equal(await frame.getAttribute('#status', 'data-run'), '1');
+    assert.deepEqual(await messages(page), [], 'nothing is sent to a page of another origin than origin=');
+    assert.deepEqual(page.problems, []);
+  } finally {
+    await page.close();
+  }
+});
