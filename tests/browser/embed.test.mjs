@@ -195,3 +195,48 @@ test('(a, c) messages from elsewhere, malformed, oversized or unknown change not
     await page.close();
   }
 });
+
+test('the snippet offers sliders and the single file; its title follows panels, sliders and edits', async () => {
+  const page = await openPage(browser.context, `${site.url}#p=case1`);
+  try {
+    await page.waitForFunction(() => document.getElementById('status')?.dataset.state === 'finished', null, { timeout: 60_000 });
+    await page.fill('#embed-sliders', 'plant.model_error, disturbance.scale, nope');
+    let snippet = await page.inputValue('#embed-snippet');
+    assert.match(snippet, /controls=plant\.model_error,disturbance\.scale"/);
+    assert.match(snippet, /title="rov-sim: Case 1 — trajectory, tracking; sliders: plant\.model_error, disturbance\.scale"/);
+    assert.match(await page.textContent('#embed-sliders-note'), /nope/);
+    await page.check('#embed-single');
+    snippet = await page.inputValue('#embed-snippet');
+    assert.match(snippet, /src="rov-sim\.html#p=case1&amp;embed=trajectory,tracking&amp;controls=/);
+    // The download is the single file the site serves beside itself.
+    const href = await page.$eval('#download-single', (a) => a.href);
+    const res = await fetch(href);
+    assert.equal(res.status, 200);
+    assert.match(await res.text(), /^<!doctype html>/i);
+    assert.deepEqual(page.problems, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test('the example course page (examples/course-page.html, from file://) drives its embed with its buttons', async () => {
+  const page = await openPage(browser.context, pathToFileURL(join(DIST, '..', '..', 'examples', 'course-page.html')).href);
+  try {
+    const frame = () => page.frames().find((f) => f !== page.mainFrame());
+    await page.waitForFunction(() => /ready/.test(document.getElementById('status').textContent), null, { timeout: 60_000 });
+    await frame().waitForFunction(() => document.getElementById('status')?.dataset.state === 'finished', null, { timeout: 60_000 });
+    await page.click('#harsh');
+    await frame().waitForFunction(() => Number(document.getElementById('status')?.dataset.run) >= 2 && document.getElementById('status').dataset.state === 'finished', null, { timeout: 60_000 });
+    // The embed's own slider for a follows the page's change.
+    assert.equal(await frame().textContent('#embed-controls .embed-control:nth-child(2) output'), '4');
+    await page.click('#metrics');
+    await page.waitForSelector('#table:not([hidden]) tbody tr');
+    assert.equal(await page.locator('#table tbody tr').count(), 3);
+    await page.click('#claims');
+    await page.waitForSelector('#claims-list li', { timeout: 60_000 });
+    assert.equal(await page.locator('#claims-list li').count(), 5);
+    assert.deepEqual(page.problems, []);
+  } finally {
+    await page.close();
+  }
+});

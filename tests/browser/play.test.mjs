@@ -125,7 +125,7 @@ test('undo and redo step through edits and preset changes; the title, share titl
   await waitFinished(page, await editField('disturbance.scale', 2));
   assert.equal(await page.textContent('#scenario-title'), 'Case 1 · modified: μ = 0.4, a = 2');
   assert.equal(await page.title(), 'rov-sim — Case 1 · modified: μ = 0.4, a = 2');
-  assert.match(await page.inputValue('#embed-snippet'), /title="rov-sim: Case 1 · modified: μ = 0\.4, a = 2"/);
+  assert.match(await page.inputValue('#embed-snippet'), /title="rov-sim: Case 1 · modified: μ = 0\.4, a = 2 — trajectory, tracking"/);
   assert.equal(await page.$eval('[data-path="#preset"]', (s) => s.selectedOptions[0].textContent), 'Case 1 — paper Fig. 4 (μ = 0.1, a = 1) · modified');
   const edited = await shownMetrics(page);
   // ArrowDown on the preset menu loads case 2: the page says where the edits went.

@@ -12,7 +12,7 @@ import { PRESET_LABELS } from './shared/describe';
 import { fillAbout } from './about/about';
 import { Playground, presetState } from './playground/playground';
 import { Tour } from './playground/tour';
-import { ShareBox } from './playground/share-box';
+import { embedTitle, ShareBox } from './playground/share-box';
 import { compactMap, DEFAULT_MAP, parseMap, type MapSettings } from './robustness/map-settings';
 import { Robustness, type Base } from './robustness/robustness';
 import { hideAlert, sentence, showAlert } from './shared/alert';
@@ -77,7 +77,7 @@ function loadFromHash(): { state: ReturnType<typeof presetState>; fromLink: bool
   return { state: next, fromLink: fatal.length === 0 && (link.patch.length > 0 || link.off.length > 0) };
 }
 
-function linkHash(forEmbed: Panel[] | null = embed): string {
+function linkHash(forEmbed: Panel[] | null = embed, paths: string[] = embedPaths): string {
   const state = play!.state;
   let patch: [string, unknown][] = [];
   try {
@@ -91,15 +91,15 @@ function linkHash(forEmbed: Panel[] | null = embed): string {
   return '#' + encodeLink({
     preset: state.preset, patch, off: [...state.off].sort(), log: state.log, logEst: state.logEst, embed: forEmbed,
     map: map ? compactMap(map) : null, view: full && view !== 'play' ? view : null,
-    controls: full ? [] : embedPaths, origin: full ? null : hostOrigin,
+    controls: full ? [] : paths, origin: full || forEmbed !== embed ? null : hostOrigin,
   });
 }
 
-const shareBox = new ShareBox((panels) => {
+const shareBox = new ShareBox((panels, paths) => {
   const url = new URL(location.href);
-  url.hash = linkHash(panels);
+  url.hash = linkHash(panels, paths);
   return url.href;
-}, () => `rov-sim: ${play!.title()}`);
+}, () => play!.title(), () => play?.state.config ?? null);
 
 // Links are rewritten at once for committed edits and at most every LINK_MS while a slider
 // moves (browsers refuse more than ~100 history updates per 10 s).
@@ -120,6 +120,7 @@ function writeHash(): void {
   full.hash = linkHash(null);
   byId<HTMLAnchorElement>('open-full').href = full.href;
   shareBox.update();
+  if (embed) byId('embed-h1').textContent = document.title = embedTitle(play!.title(), embed, sliders?.paths ?? []);
 }
 
 // ------------------------------------------------------------------- boot
