@@ -174,9 +174,9 @@ function boot(first: { state: ReturnType<typeof presetState>; fromLink: boolean 
       tour.show(0, true);
     });
   } else {
-    byId('embed-h1').textContent = `rov-sim: ${play.title()}`;
     sliders = new EmbedControls(byId('embed-controls'), embedPaths, () => play!.state.config, (phase) => play!.externalEdit(phase));
     if (sliders.problems.length) showAlert(sliders.problems.map(sentence));
+    writeHash(); // the title names the sliders too
   }
   if (window.parent !== window) startApi();
 }
