@@ -223,7 +223,8 @@ test('the example course page (examples/course-page.html, from file://) drives i
   const page = await openPage(browser.context, pathToFileURL(join(DIST, '..', '..', 'examples', 'course-page.html')).href);
   try {
     const frame = () => page.frames().find((f) => f !== page.mainFrame());
-    await page.waitForFunction(() => /ready/.test(document.getElementById('status').textContent), null, { timeout: 60_000 });
+    // The page's status line follows the embed's messages: ready, then the first run's statuses.
+    await page.waitForFunction(() => /^Run 1: finished/.test(document.getElementById('status').textContent), null, { timeout: 60_000, polling: 50 });
     await frame().waitForFunction(() => document.getElementById('status')?.dataset.state === 'finished', null, { timeout: 60_000 });
     await page.click('#harsh');
     await frame().waitForFunction(() => Number(document.getElementById('status')?.dataset.run) >= 2 && document.getElementById('status').dataset.state === 'finished', null, { timeout: 60_000 });

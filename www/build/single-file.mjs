@@ -24,6 +24,8 @@ const GLUE_URL = "new URL('rov_sim_bg.wasm', import.meta.url)";
 /** The issue's weight budget for the single file, gzip-compressed. */
 export const BUDGET_GZIP = 300 * 1024;
 export const OUT = 'rov-sim.html';
+/** Bytes of the wasm core, gzip-compressed as inlined (printed beside the file's size). */
+let wasmGzip = 0;
 
 /**
  * The sources the single file uses instead of the served site's (page and workers): the
@@ -45,6 +47,7 @@ export function singleSources() {
       if (id !== '\0' + VIRTUAL) return null;
       const wasm = readFileSync(join(WWW, 'pkg', 'rov_sim_bg.wasm'));
       const gz = gzipSync(wasm, { level: 9 });
+      wasmGzip = gz.length;
       return `export const WASM_GZIP_BASE64 = ${JSON.stringify(gz.toString('base64'))};`;
     },
     transform(code, id) {
@@ -98,7 +101,7 @@ function finish() {
         const gz = gzipSync(html, { level: 9 }).length;
         const kb = (/** @type {number} */ n) => `${(n / 1024).toFixed(1)} KiB`;
         const verdict = gz <= BUDGET_GZIP ? 'within' : 'OVER';
-        console.log(`\n${OUT}: ${kb(raw)} raw, ${kb(gz)} gzip (level 9): ${verdict} the ${kb(BUDGET_GZIP)} budget`);
+        console.log(`\n${OUT}: ${kb(raw)} raw, ${kb(gz)} gzip (level 9): ${verdict} the ${kb(BUDGET_GZIP)} budget (the wasm core: ${kb(wasmGzip)} gzip of it)`);
       },
     },
   };
