@@ -5,17 +5,19 @@ import type { Scenario } from '../pkg/rov_sim.js';
 // The boot check (public/boot-check.js) looks for this: the module started.
 document.documentElement.dataset.app = 'started';
 import { Runner } from './core/runner';
+import { EmbedControls } from './embed/controls';
+import { checkOrigin, HostApi } from './embed/host-api';
 import { markEmbed, panelElements } from './embed/layout';
 import { PRESET_LABELS } from './shared/describe';
 import { fillAbout } from './about/about';
 import { Playground, presetState } from './playground/playground';
 import { Tour } from './playground/tour';
-import { ShareBox } from './playground/share-box';
+import { embedTitle, ShareBox } from './playground/share-box';
 import { compactMap, DEFAULT_MAP, parseMap, type MapSettings } from './robustness/map-settings';
 import { Robustness, type Base } from './robustness/robustness';
 import { hideAlert, sentence, showAlert } from './shared/alert';
 import { hideBanner, showBanner } from './shared/banner';
-import { byId } from './shared/dom';
+import { byId, h } from './shared/dom';
 import { clone } from './shared/paths';
 import { applyPatch, decodeLink, diff, encodeLink, type Panel, type View } from './shared/share';
 import { Tabs, type TabName } from './shared/tabs';
@@ -28,6 +30,10 @@ let presets: Record<string, Scenario> = {};
 let coreVersion = '';
 let play: Playground | null = null;
 let embed: Panel[] | null = null;
+let embedPaths: string[] = []; // `&controls=` (issue #9)
+let hostOrigin: string | null = null; // `&origin=`
+let sliders: EmbedControls | null = null;
+let api: HostApi | null = null;
 let writtenHash = '';
 let robust: Robustness | null = null;
 let linkMap: MapSettings | null = null; // map settings of the link, until the view exists
@@ -51,6 +57,8 @@ const tabs = new Tabs((name: TabName) => {
 function loadFromHash(): { state: ReturnType<typeof presetState>; fromLink: boolean } {
   const { state: link, problems, mapProblem, tuneProblem } = decodeLink(location.hash, Object.keys(presets), DEFAULT_PRESET, parseMap, parseTune);
   embed = link.embed;
+  embedPaths = link.controls ?? [];
+  hostOrigin = link.origin ?? null;
   linkMap = link.map as MapSettings | null;
   tuneSettings = (link.tune as TuneSettings | null) ?? DEFAULT_TUNE;
   view = link.view ?? 'play';
@@ -79,7 +87,7 @@ function loadFromHash(): { state: ReturnType<typeof presetState>; fromLink: bool
   return { state: next, fromLink: fatal.length === 0 && (link.patch.length > 0 || link.off.length > 0) };
 }
 
-function linkHash(forEmbed: Panel[] | null = embed): string {
+function linkHash(forEmbed: Panel[] | null = embed, paths: string[] = embedPaths): string {
   const state = play!.state;
   let patch: [string, unknown][] = [];
   try {
@@ -94,14 +102,15 @@ function linkHash(forEmbed: Panel[] | null = embed): string {
     preset: state.preset, patch, off: [...state.off].sort(), log: state.log, logEst: state.logEst, embed: forEmbed,
     map: map ? compactMap(map) : null, view: full && view !== 'play' ? view : null,
     tune: full ? compactTune(tune?.settings ?? tuneSettings) : null,
+    controls: full ? [] : paths, origin: full || forEmbed !== embed ? null : hostOrigin,
   });
 }
 
-const shareBox = new ShareBox((panels) => {
+const shareBox = new ShareBox((panels, paths) => {
   const url = new URL(location.href);
-  url.hash = linkHash(panels);
+  url.hash = linkHash(panels, paths);
   return url.href;
-}, () => `rov-sim: ${play!.title()}`);
+}, () => play!.title(), () => play?.state.config ?? null);
 
 // Links are rewritten at once for committed edits and at most every LINK_MS while a slider
 // moves (browsers refuse more than ~100 history updates per 10 s).
@@ -122,6 +131,7 @@ function writeHash(): void {
   full.hash = linkHash(null);
   byId<HTMLAnchorElement>('open-full').href = full.href;
   shareBox.update();
+  if (embed) byId('embed-h1').textContent = document.title = embedTitle(play!.title(), embed, sliders?.paths ?? []);
 }
 
 // ------------------------------------------------------------------- boot
@@ -145,7 +155,18 @@ function baseInfo(): Base {
 
 /** Loads the Fair comparison view (and its wasm module) the first time its tab opens. */
 function openTune(): void {
-  if (embed || tuneLoading) return;
+  if (embed || tuneLoading || tune) return;
+  // The single file (rov-sim.html) leaves the tuning module out: it alone is ~380 KB gzip, more
+  // than the file's whole budget. Vite replaces MODE at build time, so the import below is
+  // not even in that build.
+  if (import.meta.env.MODE === 'single') {
+    const view = byId('view-tune');
+    if (!view.querySelector('.single-file-note')) {
+      view.prepend(h('p', { class: 'single-file-note', role: 'note' },
+        'The Fair comparison view needs its own tuning module (about 380 KB gzip), which this single file leaves out to stay small. Open the served playground (make play) for it, or run rov-sim tune natively: the results are the same bytes.'));
+    }
+    return;
+  }
   tuneLoading = import('./tune/tune-view').then(({ TuneView }) => {
     tune = new TuneView({
       base: baseInfo,
@@ -197,7 +218,52 @@ function boot(first: { state: ReturnType<typeof presetState>; fromLink: boolean 
       tabs.select('play');
       tour.show(0, true);
     });
-  } else byId('embed-h1').textContent = `rov-sim: ${play.title()}`;
+  } else {
+    sliders = new EmbedControls(byId('embed-controls'), embedPaths, () => play!.state.config, (phase) => play!.externalEdit(phase));
+    if (sliders.problems.length) showAlert(sliders.problems.map(sentence));
+    writeHash(); // the title names the sliders too
+  }
+  if (window.parent !== window) startApi();
+}
+
+/** The host-page API (issue #9), in any frame: the page around it may drive it. */
+function startApi(): void {
+  let origin: string | null = null;
+  try {
+    origin = hostOrigin === null ? null : checkOrigin(hostOrigin);
+  } catch (e) {
+    showAlert([sentence(`${e instanceof Error ? e.message : String(e)}; the page around this embed cannot drive it`)]);
+    return;
+  }
+  const p = play!;
+  api = new HostApi({
+    version: coreVersion, presets, controls: sliders?.paths ?? [],
+    preset: () => p.state.preset,
+    config: () => p.state.config,
+    setConfig(config) {
+      p.state.config = config;
+      p.state.off = new Set([...p.state.off].filter((i) => i < config.loops.length));
+      sliders?.sync();
+      return p.externalEdit('commit', true);
+    },
+    loadPreset(name) {
+      const next = presetState(presets, name);
+      next.log = p.state.log;
+      next.logEst = p.state.logEst;
+      p.load(next, false);
+      sliders?.sync();
+      return runner.current;
+    },
+    rerun() {
+      p.requestRun(true);
+      return runner.current;
+    },
+    latest: () => p.latest,
+    claimsFor: () => p.claimsFor(),
+    claims: (c, reading) => runner.claims(c, reading),
+    hash: () => linkHash(),
+  }, origin);
+  api.ready();
 }
 
 function reloadFromHash(): void {
@@ -214,6 +280,7 @@ function reloadFromHash(): void {
   tune?.setSettings(tuneSettings);
   if (robust) tabs.select(view);
   play!.load(next.state, next.fromLink);
+  sliders?.sync();
 }
 
 // public/boot-check.js found the browser lacking (and said so): start nothing.
@@ -242,13 +309,27 @@ const runner = new Runner({
     fillAbout(version);
     boot(loadFromHash());
   },
-  validated: (msg) => play?.validated(msg),
-  chunk: (run, index) => play?.chunk(run, index),
-  result: (msg) => play?.result(msg),
-  claims: () => play?.showClaims(),
+  validated: (msg) => {
+    play?.validated(msg);
+    api?.validated(msg);
+  },
+  chunk: (run, index) => {
+    play?.chunk(run, index);
+    api?.chunk(run);
+  },
+  result: (msg) => {
+    play?.result(msg);
+    api?.result(msg);
+  },
+  claims: (key, report) => {
+    play?.showClaims();
+    api?.claims(key, report);
+  },
   error: (message, forRun) => {
-    if (forRun && play) play.failed(message);
-    else coreFailed(message);
+    if (forRun && play) {
+      play.failed(message);
+      api?.runFailed(runner.current, message);
+    } else coreFailed(message);
   },
 });
 

@@ -29,6 +29,10 @@ export interface LinkState {
   view: View | null;
   /** Fair comparison settings in their link form (checked by the `readTune` given); null: the defaults. */
   tune?: unknown;
+  /** Config paths an embed shows sliders for (`&controls=a.b,c.d`, issue #9); [] none. */
+  controls?: string[];
+  /** The only origin an embed takes messages from and answers (`&origin=`); null: any parent. */
+  origin?: string | null;
 }
 
 export const VIEWS = ['robust', 'tune', 'about'] as const;
@@ -148,6 +152,8 @@ export function encodeLink(s: LinkState): string {
   if (s.map !== null && s.map !== undefined) parts.push(`m=${b64urlEncode(JSON.stringify(s.map))}`);
   if (s.tune !== null && s.tune !== undefined) parts.push(`t=${b64urlEncode(JSON.stringify(s.tune))}`);
   if (s.view) parts.push(`view=${s.view}`);
+  if (s.controls && s.controls.length > 0) parts.push(`controls=${s.controls.map(encodeURIComponent).join(',')}`);
+  if (s.origin) parts.push(`origin=${encodeURIComponent(s.origin)}`);
   return parts.join('&');
 }
 
@@ -157,7 +163,7 @@ export function encodeLink(s: LinkState): string {
  * does not validate is reported by the core later.
  */
 export function decodeLink(hash: string, presets: string[], fallback: string, readMap: (raw: unknown) => unknown = (x) => x, readTune: (raw: unknown) => unknown = (x) => x): { state: LinkState; problems: string[]; mapProblem: string | null; tuneProblem: string | null } {
-  const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null, map: null, view: null, tune: null };
+  const state: LinkState = { preset: fallback, patch: [], off: [], log: false, logEst: false, embed: null, map: null, view: null, tune: null, controls: [], origin: null };
   const problems: string[] = [];
   let mapProblem: string | null = null;
   let tuneProblem: string | null = null;
@@ -169,7 +175,7 @@ export function decodeLink(hash: string, presets: string[], fallback: string, re
   }
   const q = new URLSearchParams(raw);
   for (const key of q.keys()) {
-    if (!['p', 'c', 'off', 'log', 'loge', 'embed', 'm', 't', 'view'].includes(key)) problems.push(`unknown link parameter "${key.slice(0, 40)}" ignored`);
+    if (!['p', 'c', 'off', 'log', 'loge', 'embed', 'm', 't', 'view', 'controls', 'origin'].includes(key)) problems.push(`unknown link parameter "${key.slice(0, 40)}" ignored`);
   }
   const p = q.get('p');
   if (p !== null) {
@@ -220,6 +226,11 @@ export function decodeLink(hash: string, presets: string[], fallback: string, re
       tuneProblem = `the fair comparison settings in the link could not be read (${e instanceof Error ? e.message : String(e)})`;
     }
   }
+  // Embed sliders and the host's origin: checked where they are used (embed/controls.ts says
+  // which paths name no parameter; embed/host-api.ts which origin is not one).
+  const controls = q.get('controls');
+  if (controls !== null) state.controls = [...new Set(controls.split(',').filter((x) => x !== ''))].slice(0, 12);
+  state.origin = q.get('origin');
   const view = q.get('view');
   if (view !== null && (VIEWS as readonly string[]).includes(view)) state.view = view as View;
   else if (view !== null) problems.push(`unknown link parameter "view=${view.slice(0, 20)}" ignored`);
