@@ -67,8 +67,8 @@ def wasm_opt():
 
 
 def reproducible_env():
-    """The environment for a wasm build whose bytes do not depend on where the repository or
-    CARGO_HOME lie: panic locations embed source paths, so the repository root and CARGO_HOME
+    """The environment for a wasm build (with CODEGEN_FLAGS) whose bytes do not depend on
+    where the repository or CARGO_HOME lie: panic locations embed source paths, so the repository root and CARGO_HOME
     are remapped to fixed names. Only for the wasm32 target (native builds are untouched);
     cargo ignores it if RUSTFLAGS or CARGO_ENCODED_RUSTFLAGS is set, so those are refused."""
     for var in ("RUSTFLAGS", "CARGO_ENCODED_RUSTFLAGS"):
@@ -79,7 +79,14 @@ def reproducible_env():
     for p in (ROOT, cargo_home):
         if " " in str(p):
             sys.exit(f"{p} contains a space, which target rustflags cannot carry; build from a path without one")
-    return {**os.environ, "CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS": " ".join(flags)}
+    return {**os.environ, "CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS": " ".join(flags + CODEGEN_FLAGS)}
+
+
+# Code generation for the wasm target, chosen by instruction counts of a Case 1 step in Node
+# (callgrind, README "Performance"). simd128: LLVM pairs independent f64 operations into
+# f64x2 lanes — IEEE-exact lane-wise, so the bits stay those of the scalar code (the parity
+# tests check) — in every browser since 2023 (Chrome 91, Firefox 89, Safari 16.4).
+CODEGEN_FLAGS = ["-C", "target-feature=+simd128"]
 
 
 def build(target):
