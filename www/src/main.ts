@@ -293,8 +293,14 @@ const STARTING_MS = 4000;
 const starting = window.setTimeout(() => showBanner('info', 'The WebAssembly core has not started yet',
   `after ${STARTING_MS / 1000} s. A slow connection or a busy machine can take longer; if nothing changes, reload the page.`), STARTING_MS);
 
+// What may block the core: for the served site, its requests; the single file (rov-sim.html)
+// fetches nothing and works from file://, but needs blob: workers and DecompressionStream.
+const WHAT_TO_DO = import.meta.env.MODE === 'single'
+  ? 'Reload the page; if it keeps failing, this browser or the page around it blocks what the single file needs: Web Workers from blob: URLs, WebAssembly compilation, or DecompressionStream (Chrome 80, Firefox 113, Safari 16.4 and later).'
+  : 'Reload the page; if it keeps failing, the WebAssembly file (assets/*.wasm) or the worker scripts are being blocked — by a network filter, a browser extension, or a server that does not send .wasm files as application/wasm. The page needs http(s), not file://.';
+
 function coreFailed(message: string): void {
-  showBanner('error', CORE_FAILED, `${message[0].toUpperCase()}${message.slice(1)}. Reload the page; if it keeps failing, the WebAssembly file (assets/*.wasm) or the worker scripts are being blocked — by a network filter, a browser extension, or a server that does not send .wasm files as application/wasm. The page needs http(s), not file://.`);
+  showBanner('error', CORE_FAILED, `${message[0].toUpperCase()}${message.slice(1)}. ${WHAT_TO_DO}`);
   const status = byId('status');
   status.dataset.state = 'error';
   byId('status-text').textContent = `Error: ${message}`;
