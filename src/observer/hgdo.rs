@@ -85,6 +85,25 @@ mod tests {
     use super::*;
     use crate::model::VehicleParams;
 
+    /// RK4 on the plant velocity `nu` and the observer's first state together (the second is
+    /// held: these tests keep it constant), `f` giving both derivatives.
+    fn rk4_plant_observer(
+        f: &impl Fn(&V3, &ObsState) -> (V3, ObsState),
+        nu: &mut V3,
+        x: &mut ObsState,
+        h: f64,
+        steps: usize,
+    ) {
+        for _ in 0..steps {
+            let (a1, b1) = f(nu, x);
+            let (a2, b2) = f(&(*nu + a1 * (h / 2.0)), &[x[0] + b1[0] * (h / 2.0), x[1]]);
+            let (a3, b3) = f(&(*nu + a2 * (h / 2.0)), &[x[0] + b2[0] * (h / 2.0), x[1]]);
+            let (a4, b4) = f(&(*nu + a3 * h), &[x[0] + b3[0] * h, x[1]]);
+            *nu += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
+            x[0] += (b1[0] + b2[0] * 2.0 + b3[0] * 2.0 + b4[0]) * (h / 6.0);
+        }
+    }
+
     #[test]
     fn error_decays_at_rate_k_inv_m_inv() {
         // With a constant τ_d and the plant driven open loop, τ̃_d(t) = τ̃_d(0) e^{−t/(K m)}
@@ -103,14 +122,7 @@ mod tests {
         assert_eq!(obs.estimate(&x, &nu), V3::zeros());
         let h = 1e-5;
         let steps = 500; // t = 5 ms: yaw has decayed by e^{-5.7}, surge by e^{-0.23}
-        for _ in 0..steps {
-            let (a1, b1) = f(&nu, &x);
-            let (a2, b2) = f(&(nu + a1 * (h / 2.0)), &[x[0] + b1[0] * (h / 2.0), x[1]]);
-            let (a3, b3) = f(&(nu + a2 * (h / 2.0)), &[x[0] + b2[0] * (h / 2.0), x[1]]);
-            let (a4, b4) = f(&(nu + a3 * h), &[x[0] + b3[0] * h, x[1]]);
-            nu += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
-            x[0] += (b1[0] + b2[0] * 2.0 + b3[0] * 2.0 + b4[0]) * (h / 6.0);
-        }
+        rk4_plant_observer(&f, &mut nu, &mut x, h, steps);
         let t = h * steps as f64;
         let err = tau_d - obs.estimate(&x, &nu);
         for i in 0..3 {
@@ -143,14 +155,7 @@ mod tests {
         let e0 = tau_d_of(&tau_of(&x, &nu)) - obs.estimate(&x, &nu);
         let h = 1e-5;
         let steps = 500;
-        for _ in 0..steps {
-            let (a1, b1) = f(&nu, &x);
-            let (a2, b2) = f(&(nu + a1 * (h / 2.0)), &[x[0] + b1[0] * (h / 2.0), x[1]]);
-            let (a3, b3) = f(&(nu + a2 * (h / 2.0)), &[x[0] + b2[0] * (h / 2.0), x[1]]);
-            let (a4, b4) = f(&(nu + a3 * h), &[x[0] + b3[0] * h, x[1]]);
-            nu += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
-            x[0] += (b1[0] + b2[0] * 2.0 + b3[0] * 2.0 + b4[0]) * (h / 6.0);
-        }
+        rk4_plant_observer(&f, &mut nu, &mut x, h, steps);
         let t = h * steps as f64;
         let err = tau_d_of(&tau_of(&x, &nu)) - obs.estimate(&x, &nu);
         let rates = obs.rates(mu);

@@ -2,19 +2,9 @@
 // any case can be regenerated alone. Used by the Chromium suite (tests/browser/share-fuzz.test.mjs:
 // through the page) and the Node suite (tests/node/share-links.test.mjs: through the page's own
 // decoder and the core, 10⁴ cases in seconds).
-/** mulberry32, one generator per case so any case can be regenerated alone. */
-export function generator(seed) {
-  let a = seed >>> 0;
-  const next = () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-  return { next, int: (n) => Math.floor(next() * n), chance: (p) => next() < p, pick: (xs) => xs[Math.floor(next() * xs.length)] };
-}
-export const caseSeed = (seed, i) => (Math.imul(seed ^ 0x9e3779b9, 0x85ebca6b) + Math.imul(i + 1, 0xc2b2ae35)) >>> 0;
+import { caseSeed, generator } from '../common/seeded.mjs';
+
+export { caseSeed, generator };
 
 // Markup that would show itself if any of it were ever parsed as HTML.
 export const MARKUP = ['<img src=x onerror="window.__pwned=1" data-pwn>', '<b data-pwn>bold</b>', '"><svg data-pwn onload="window.__pwned=1">',

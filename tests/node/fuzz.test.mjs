@@ -10,30 +10,13 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { rov } from './helpers.mjs';
+import { caseSeed as seededCase, generator } from '../common/seeded.mjs';
 
 const CASES = Number(process.env.ROV_FUZZ_CASES ?? 10_000);
 const SEED = Number(process.env.ROV_FUZZ_SEED ?? 20_240_611);
 const ONLY = process.env.ROV_FUZZ_ONLY === undefined ? null : Number(process.env.ROV_FUZZ_ONLY);
 
-/** mulberry32: a small seeded generator, one per case so any case reruns alone. */
-function generator(seed) {
-  let a = seed >>> 0;
-  const next = () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-  const r = {
-    next,
-    int: (n) => Math.floor(next() * n),
-    chance: (p) => next() < p,
-    pick: (xs) => xs[Math.floor(next() * xs.length)],
-  };
-  return r;
-}
-const caseSeed = (i) => (Math.imul(SEED ^ 0x9e3779b9, 0x85ebca6b) + Math.imul(i + 1, 0xc2b2ae35)) >>> 0;
+const caseSeed = (i) => seededCase(SEED, i);
 
 const NUMBERS = [0, -0, 1, -1, 0.5, 2, 3, 0.7, 1.25, 1e-3, 2.5e-3, 1e-9, 5e-324, 1e-300, 1e300, Number.MAX_VALUE,
   -Number.MAX_VALUE, 2 ** 31, 2 ** 32, 2 ** 32 - 1, 2 ** 53, 2 ** 53 + 2, 2 ** 64, 1e21, 1e7, 1e6, 1e6 + 1, 100, 10, 0.1,
