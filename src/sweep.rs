@@ -253,7 +253,8 @@ impl Sweep {
     /// field's check depends on that field alone except those under
     /// [`COMBINED_CHECKS`](crate::validate::COMBINED_CHECKS), so when at most one axis touches
     /// those, a point is valid exactly when each of its axis values is. When both axes touch
-    /// them (e.g. `dt` against `t_end`), every point is validated. Points run metrics-only, so
+    /// them (e.g. `dt` against `t_end`), each axis value's fields are still checked once and
+    /// each point only the integrator's combined checks (see `validate_combined`). Points run metrics-only, so
     /// the recorder's memory limit does not apply.
     pub fn with_progress(spec: SweepSpec, mut progress: impl FnMut(usize, usize)) -> Result<Self, ConfigError> {
         if spec.axes.is_empty() || spec.axes.len() > 2 {
