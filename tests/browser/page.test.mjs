@@ -158,6 +158,37 @@ test('changing a gain re-runs, changes the metrics, and they still equal the CLI
   assert.match(page.url(), /#p=case1&c=[A-Za-z0-9_-]+/);
 });
 
+test('an edit of one loop reruns only it: the others are shown again, the same bits as a full run', async () => {
+  const csvOf = async (id) => parseCsv((await downloadOf(page, `button[data-csv="${id}"]`)).bytes.toString('utf8'));
+  const sameCsv = (ours, theirs, what) => {
+    assert.deepEqual(ours.header, theirs.header);
+    ours.columns.forEach((c, k) => {
+      assert.equal(c.length, theirs.columns[k].length, `${what}.${ours.header[k]} length`);
+      for (let i = 0; i < c.length; i++) if (!Object.is(c[i], theirs.columns[k][i])) assert.fail(`${what}.${ours.header[k]}[${i}]: ${c[i]} vs ${theirs.columns[k][i]}`);
+    });
+  };
+  await waitFinished(page, await editField('loops[0].controller.k2[0]', 3.25));
+  assert.equal(await page.getAttribute('#status', 'data-kept'), '2', 'loops 2 and 3 unchanged');
+  assert.match(await page.textContent('#status'), /2 unchanged loop\(s\) shown again/);
+  let exported = await exportJson();
+  let native = runNative(exported.scenario);
+  assertShownEqualsNative(await shownMetrics(page), native.metrics.loops);
+  sameCsv(await csvOf('traditional_bsmc'), parseCsv(readFileSync(join(native.dir, 'traditional_bsmc.csv'), 'utf8')), 'kept traditional_bsmc');
+  // A setting every loop shares: all three run again.
+  await waitFinished(page, await editField('plant.model_error', 0.15));
+  assert.equal(await page.getAttribute('#status', 'data-kept'), '0');
+  exported = await exportJson();
+  assertShownEqualsNative(await shownMetrics(page), runNative(exported.scenario).metrics.loops);
+  // Back to μ = 0.1: every loop is one a run before had, shown again without a worker.
+  await waitFinished(page, await editField('plant.model_error', 0.1));
+  assert.equal(await page.getAttribute('#status', 'data-kept'), '3');
+  exported = await exportJson();
+  native = runNative(exported.scenario);
+  assertShownEqualsNative(await shownMetrics(page), native.metrics.loops);
+  sameCsv(await csvOf('proposed_ftdo'), parseCsv(readFileSync(join(native.dir, 'proposed_ftdo.csv'), 'utf8')), 'kept proposed_ftdo');
+  await waitFinished(page, await editField('loops[0].controller.k2[0]', 3));
+});
+
 test('eq 26 is re-evaluated as gains change and a violated condition is flagged', async () => {
   const row = '#stability tr[data-loop="proposed_ftdo"]';
   assert.equal(await page.getAttribute(row, 'data-holds'), 'true');

@@ -114,39 +114,46 @@ try {
   if (RT) console.log(`--rt: ${raised} browser and driver threads at real-time priority 11, the Web Workers at ${readFileSync('/proc/self/sched', 'utf8').match(/policy\s*:\s*(\d)/)?.[1] === '2' ? '10 (round-robin)' : 'their own (this script was not started under chrt -r 10)'}`);
   console.log('');
 
-  // ---- 1. committed edit → every panel redrawn
-  const input = page.locator('[data-path="loops[0].controller.k2[0]"]');
-  await input.evaluate((el) => {
-    for (let d = el.closest('details'); d; d = d.parentElement?.closest('details')) d.open = true;
-  });
-  const outside = [], inPage = [], core = [], worker = [], firstChunk = [], resultAt = [], result = [];
-  for (let k = 0; k < RUNS + 1; k++) {
-    const before = await currentRun(page);
-    const start = Date.now();
-    await input.fill(String(3 + 0.01 * (k + 1)));
-    await input.press('Enter');
-    await waitFinished(page, before);
-    const wall = Date.now() - start;
-    const ds = await page.$eval('#status', (s) => ({ ...s.dataset }));
-    if (k === 0) continue; // warm-up (JIT, first rebuild of the charts)
-    outside.push(wall);
-    inPage.push(Number(ds.latencyMs));
-    core.push(Number(ds.coreMs));
-    worker.push(Number(ds.workerMs));
-    firstChunk.push(Number(ds.firstChunkMs));
-    resultAt.push(Number(ds.resultAtMs));
-    result.push(Number(ds.resultMs));
-  }
-  const runWorkers = await page.getAttribute('#status', 'data-workers');
-  console.log(`committed edit (fill + Enter) → every panel redrawn, Case 1, 3 loops × 100 000 RK4 steps on ${runWorkers} worker(s), ${RUNS} edits`);
-  console.log(`  seen by the test driver (until data-state finished, larger data-run): ${stat(outside)}`);
-  console.log(`  in the page (edit event → frame after the last panel drew):         ${stat(inPage)}`);
-  console.log(`  of which stepping in the wasm core (slowest worker):               ${stat(core)}`);
-  console.log(`  of which a worker, config in → last samples posted (slowest):      ${stat(worker)}`);
-  console.log(`  in the page: edit → first samples in:                              ${stat(firstChunk)}`);
-  console.log(`  in the page: edit → last worker done:                              ${stat(resultAt)}`);
-  console.log(`  in the page: drawing every panel and the tables (main thread):     ${stat(result)}`);
-  console.log('');
+  // ---- 1. committed edit → every panel redrawn. Two kinds: a gain of loop 1 (the other two
+  // loops are unchanged and shown again from the run before: one worker steps loop 1), and
+  // the plant's model error μ, shared by every loop (all three are stepped, on every worker).
+  const committed = async (path, value, title) => {
+    const input = page.locator(`[data-path="${path}"]`);
+    await input.evaluate((el) => {
+      for (let d = el.closest('details'); d; d = d.parentElement?.closest('details')) d.open = true;
+    });
+    const outside = [], inPage = [], core = [], worker = [], firstChunk = [], resultAt = [], result = [];
+    let ds = {};
+    for (let k = 0; k < RUNS + 1; k++) {
+      const before = await currentRun(page);
+      const start = Date.now();
+      await input.fill(String(value(k)));
+      await input.press('Enter');
+      await waitFinished(page, before, 60_000, 'raf');
+      const wall = Date.now() - start;
+      ds = await page.$eval('#status', (s) => ({ ...s.dataset }));
+      if (k === 0) continue; // warm-up (JIT, first rebuild of the charts)
+      outside.push(wall);
+      inPage.push(Number(ds.latencyMs));
+      core.push(Number(ds.coreMs));
+      worker.push(Number(ds.workerMs));
+      firstChunk.push(Number(ds.firstChunkMs));
+      resultAt.push(Number(ds.resultAtMs));
+      result.push(Number(ds.resultMs));
+    }
+    console.log(`committed edit (fill + Enter) of ${title} → every panel redrawn, Case 1, 3 loops × 100 000 RK4 steps (${3 - Number(ds.kept ?? 0)} stepped on ${ds.workers} worker(s), ${ds.kept ?? 0} unchanged), ${RUNS} edits`);
+    console.log(`  seen by the test driver (until data-state finished, larger data-run): ${stat(outside)}`);
+    console.log(`  in the page (first input event → frame after the last panel drew):   ${stat(inPage)}`);
+    console.log(`  of which stepping in the wasm core (slowest worker):               ${stat(core)}`);
+    console.log(`  of which a worker, config in → last samples posted (slowest):      ${stat(worker)}`);
+    console.log(`  in the page: edit → first samples in:                              ${stat(firstChunk)}`);
+    console.log(`  in the page: edit → last worker done:                              ${stat(resultAt)}`);
+    console.log(`  in the page: drawing every panel and the tables (main thread):     ${stat(result)}`);
+    console.log('');
+  };
+  // Values that differ from the preset's and from each other: every edit is a new run.
+  await committed('loops[0].controller.k2[0]', (k) => 3 + 0.01 * (k + 1), 'loop 1’s controller k2 (surge)');
+  await committed('plant.model_error', (k) => 0.1 + 0.001 * (k + 1), 'the model error μ (all loops)');
 
   // ---- 2. dragging a slider
   const slider = page.locator('[data-slider="loops[0].controller.k2"]');

@@ -114,9 +114,11 @@ test('a link that switches every loop off after a run has drawn empties the plot
   // Let the page take the link and redraw (nothing to wait for: no run starts).
   await page.waitForTimeout(500);
   assert.deepEqual(page.problems, []);
-  // Switching the loops back on draws again.
+  // Switching loops back on draws again. (The core refuses a scenario with no loops, and the
+  // page may already have fallen back to the preset, whose hash is #p=case1: a link with two
+  // loops on is a change whichever happened.)
   const before = await currentRun(page);
-  await page.evaluate(() => { location.hash = '#p=case1'; });
+  await page.evaluate(() => { location.hash = '#p=case1&off=2'; });
   await waitFinished(page, before);
   const [xy] = await canvasInk(page, '[data-chart="traj-xy"] canvas', PALETTE);
   assert.ok(xy && xy.colored > 0, `the x–y plot draws again: ${JSON.stringify(xy)}`);

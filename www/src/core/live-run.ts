@@ -34,11 +34,27 @@ class BufferPool {
 
 const pool = new BufferPool();
 
+/**
+ * A loop of a finished run, kept so that a later run with the same loop and the same shared
+ * settings shows it again instead of recomputing it: a loop run alone gives the same bits as
+ * in any scenario (the loops are independent), so its samples and metrics are its own.
+ */
+export interface KeptLoop {
+  data: LoopData;
+  metrics: LoopMetrics;
+  /** The validated config's loop, and its top-level fields (defaults filled in). */
+  loop: Scenario['loops'][number];
+  scenario: Scenario;
+}
+
 export class LiveRun {
   /** Per config loop index; null until its first chunk. */
   readonly loops: (LoopData | null)[];
+  /** Loops shown again from an earlier run (their buffers are never recycled). */
+  private kept = new Set<number>();
   private metrics: (LoopMetrics | null)[];
-  private scenarios: Scenario[] = [];
+  /** The validated config's top-level fields (every worker's are equal). */
+  private top: Scenario | null = null;
   private loopScenario: (Scenario['loops'][number] | null)[];
   private groupsLeft: number;
   private elapsedMs = 0;
@@ -49,6 +65,20 @@ export class LiveRun {
     this.metrics = new Array(n).fill(null);
     this.loopScenario = new Array(n).fill(null);
     this.groupsLeft = groups;
+  }
+
+  /** Loop `i` is `k`, from an earlier run: it needs no worker. */
+  keep(i: number, k: KeptLoop): void {
+    this.kept.add(i);
+    this.loops[i] = k.data;
+    this.metrics[i] = k.metrics;
+    this.loopScenario[i] = k.loop;
+    this.top ??= k.scenario;
+  }
+
+  /** Every loop is kept (no worker has any): the whole result now. */
+  get complete(): boolean {
+    return this.groupsLeft === 0;
   }
 
   add(c: Chunk): void {
@@ -65,7 +95,9 @@ export class LiveRun {
 
   /** This run was superseded before it finished: its buffers go to the next runs. */
   recycle(): void {
-    for (const l of this.loops) if (l) pool.give(l.channels);
+    this.loops.forEach((l, i) => {
+      if (l && !this.kept.has(i)) pool.give(l.channels);
+    });
     this.loops.fill(null);
   }
 
@@ -89,12 +121,17 @@ export class LiveRun {
       this.metrics[i] = m.metrics[k];
       this.loopScenario[i] = m.scenario.loops[k];
     });
-    this.scenarios.push(m.scenario);
+    this.top = m.scenario;
     this.elapsedMs = Math.max(this.elapsedMs, m.elapsedMs);
     this.wallMs = Math.max(this.wallMs, m.wallMs);
     if (--this.groupsLeft > 0) return null;
+    return this.result();
+  }
+
+  /** The whole run, once every loop is in. */
+  result(): RunResult {
     // Every worker validated the same config: its top-level fields are equal; loops in order.
-    const scenario: Scenario = { ...this.scenarios[0], loops: this.loopScenario.map((l) => l!) };
+    const scenario: Scenario = { ...this.top!, loops: this.loopScenario.map((l) => l!) };
     const loops = this.loops.map((l, i) => {
       const d = l ?? { id: this.metrics[i]?.id ?? `loop ${i + 1}`, names: [], units: [], channels: [], length: 0, total: 0 };
       // Trimmed to what was recorded (a diverged loop stops early): views, no copy.
@@ -102,7 +139,7 @@ export class LiveRun {
     });
     return {
       gen: this.gen, scenario, metrics: this.metrics.map((x) => x!), loops,
-      elapsedMs: this.elapsedMs, wallMs: this.wallMs, workers: this.groups,
+      elapsedMs: this.elapsedMs, wallMs: this.wallMs, workers: this.groups, kept: this.kept.size,
     };
   }
 }

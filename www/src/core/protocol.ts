@@ -17,9 +17,11 @@ export type ToWorker =
    * Run loops `loops` (indices into `config.loops`) of `config` (the core validates them as it
    * builds them). The worker with `report` also posts the whole config's report — after its
    * loops are done, or at once when they cannot be built. A newer `run` stops the run in
-   * flight at its next chunk.
+   * flight at its next chunk. `holdMs`: post no samples before the run has taken this long
+   * (a committed edit's run usually ends sooner, and each chunk costs the page's main thread
+   * a task that competes with the workers for the cores); the last ones always go.
    */
-  | { type: 'run'; gen: number; config: Scenario; loops: number[]; report: boolean }
+  | { type: 'run'; gen: number; config: Scenario; loops: number[]; report: boolean; holdMs: number }
   /** Validate the whole config: every error and warning, eq 26 per loop (the service worker). */
   | { type: 'report'; gen: number; config: Scenario }
   /** Stops every run numbered `gen` or lower. */
@@ -97,6 +99,8 @@ export interface RunResult {
   /** Wall time of the slowest worker, run received → last loop posted (ms). */
   wallMs: number;
   workers: number;
+  /** Loops shown again from an earlier run with the same loop and shared settings. */
+  kept: number;
 }
 
 export const claimsKey = (c: 1 | 2, reading: Compensation): string => `${c}:${reading}`;

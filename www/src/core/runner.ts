@@ -7,7 +7,7 @@
 // claims (both paper cases, ~0.5 s in one call), cached per case + reading.
 import type { ClaimsReport, Compensation, LoopConfig, Scenario } from '../../pkg/rov_sim.js';
 import { claimsKey, type Chunk, type FromWorker, type GroupDone, type LoopData, type RunResult, type ToWorker } from './protocol';
-import { LiveRun } from './live-run';
+import { LiveRun, type KeptLoop } from './live-run';
 import { spawnSimWorker } from './spawn';
 import { coreModule } from './wasm-module';
 
@@ -23,6 +23,18 @@ export interface RunnerEvents {
   /** `forRun`: the run in flight failed; otherwise the core or a worker could not start. */
   error(message: string, forRun: boolean): void;
 }
+
+/**
+ * Finished loops kept for later runs (a few runs' worth: an edit of one loop's gain, and its
+ * undo, rerun only that loop). Each holds ~3 MB of samples at the paper's settings.
+ */
+const KEPT_LOOPS = 8;
+
+/**
+ * What a loop's result depends on: the whole config with only that loop, exactly what a
+ * worker would run for it alone.
+ */
+export const loopKey = (config: Scenario, loop: LoopConfig): string => JSON.stringify({ ...config, loops: [loop] });
 
 /** Workers for runs: one per core, at most `MAX_WORKERS` (a run has at most 8 loops). */
 const MAX_WORKERS = 8;
@@ -52,9 +64,11 @@ export class Runner {
   private live: LiveRun | null = null;
   private booted = false;
   private claimsCache = new Map<string, ClaimsReport>();
+  /** Finished loops by `loopKey`, oldest first. */
+  private keptLoops = new Map<string, KeptLoop>();
+  private liveKeys: string[] = [];
   private claimsAsked = new Set<string>();
   private reporting = true;
-  private reportFor: { gen: number; config: Scenario } | null = null;
   /** A worker could not build its loops: said unless the report explains it. */
   private heldError: string | null = null;
 
@@ -70,28 +84,38 @@ export class Runner {
   /**
    * Starts a run of `config`; work in flight stops at its next chunk. Returns its number.
    * `report`: also have the whole config validated (the page's messages beside the fields,
-   * eq 26): for committed edits and typing, not while a slider moves.
+   * eq 26): for committed edits and typing, not while a slider moves. `holdMs`: the workers
+   * post no samples before the run has taken this long (see the `run` message).
    */
-  run(config: Scenario, report = true): number {
+  run(config: Scenario, report = true, holdMs = 0): number {
     this.gen += 1;
     this.live?.recycle();
     this.heldError = null;
     const loops = Array.isArray(config?.loops) ? config.loops : [];
-    this.grow(Math.min(coresAvailable(), Math.max(1, loops.length)));
-    const groups = partition(loops, this.workers.length);
-    const used = groups.filter((g) => g.length > 0).length;
-    this.live = new LiveRun(this.gen, loops.length, used, config.integrator?.t_end ?? 0);
+    // Loops unchanged since a finished run (same loop, same shared settings) are shown again;
+    // the workers get only the others.
+    this.liveKeys = loops.map((l) => loopKey(config, l));
+    const todo = loops.map((_, i) => i).filter((i) => !this.keptLoops.has(this.liveKeys[i]));
+    if (todo.length > 0) this.grow(Math.min(coresAvailable(), todo.length));
+    const groups = partition(todo.map((i) => loops[i]), this.workers.length).map((g) => g.map((j) => todo[j]));
+    const used = todo.length === 0 ? 0 : groups.filter((g) => g.length > 0).length;
+    const live = (this.live = new LiveRun(this.gen, loops.length, used, config.integrator?.t_end ?? 0));
+    loops.forEach((_, i) => {
+      const k = this.keptLoops.get(this.liveKeys[i]);
+      if (k) live.keep(i, k);
+    });
     this.reporting = report;
-    // The whole config's report comes from the service worker, beside the run, not before it:
-    // at once when a core is free, else when the first worker is done with its loops (the
-    // report then takes that worker's core, not a core a run needs).
-    this.reportFor = report ? { gen: this.gen, config } : null;
-    if (used < Math.min(coresAvailable(), this.workers.length) || used <= 1) this.sendReport();
     this.workers.forEach((w, k) => {
-      const g = groups[k];
-      if (g) this.post(w, { type: 'run', gen: this.gen, config, loops: g, report: false });
+      const g = todo.length > 0 ? groups[k] : undefined;
+      if (g) this.post(w, { type: 'run', gen: this.gen, config, loops: g, report: false, holdMs });
       else this.post(w, { type: 'cancel', gen: this.gen - 1 });
     });
+    // The whole config's report comes from the service worker, beside the run: it costs the
+    // core ~3 ms (validation, eq 26), so it is asked for at once and is in long before the
+    // run's last samples (waiting for a worker to finish first made it arrive after them).
+    if (report) this.post(this.service, { type: 'report', gen: this.gen, config });
+    // Nothing to compute: the result comes as a worker's would, after the caller's turn.
+    if (live.complete && loops.length > 0) queueMicrotask(() => this.live === live && this.finished(live.result()));
     return this.gen;
   }
 
@@ -187,17 +211,10 @@ export class Runner {
           if (this.reporting) {
             this.heldError = m.message;
             this.stop();
-            this.sendReport();
           } else this.fail(m.message);
         }
         break;
     }
-  }
-
-  private sendReport(): void {
-    const r = this.reportFor;
-    this.reportFor = null;
-    if (r && r.gen === this.gen) this.post(this.service, { type: 'report', gen: r.gen, config: r.config });
   }
 
   /** Stops the run in flight without a new number (its report may still come). */
@@ -222,12 +239,20 @@ export class Runner {
   private done(m: GroupDone): void {
     const live = this.live;
     if (!live || m.gen !== live.gen) return;
-    this.sendReport();
     const result = live.groupDone(m);
-    if (result) {
-      this.live = null;
-      this.on.result(result);
-    }
+    if (result) this.finished(result);
+  }
+
+  private finished(result: RunResult): void {
+    this.live = null;
+    result.loops.forEach((d, i) => {
+      const key = this.liveKeys[i];
+      if (key === undefined) return;
+      this.keptLoops.delete(key);
+      this.keptLoops.set(key, { data: d, metrics: result.metrics[i], loop: result.scenario.loops[i], scenario: result.scenario });
+    });
+    while (this.keptLoops.size > KEPT_LOOPS) this.keptLoops.delete(this.keptLoops.keys().next().value!);
+    this.on.result(result);
   }
 }
 

@@ -59,7 +59,7 @@ function stabilityOf(config: Scenario): StabilityEntry[] {
   });
 }
 
-interface Job { gen: number; config: Scenario; loops: number[]; report: boolean }
+interface Job { gen: number; config: Scenario; loops: number[]; report: boolean; holdMs: number }
 
 // The whole config's report (every error and warning, eq 26 per loop).
 function report(job: { gen: number; config: Scenario }): void {
@@ -112,7 +112,7 @@ async function run(job: Job): Promise<void> {
       const t0 = performance.now();
       const state = sim.step(steps).state;
       const ms = performance.now() - t0;
-      stream();
+      if (state !== 'running' || t0 + ms - started >= job.holdMs) stream();
       if (state !== 'running') break;
       stepsPerChunk = Math.round(Math.min(MAX_STEPS, Math.max(MIN_STEPS, (steps * CHUNK_MS) / Math.max(0.05, ms))));
       steps = stepsPerChunk;
@@ -197,7 +197,7 @@ scope.onmessage = (e) => {
   void booted.then(() => {
     if (msg.type === 'run') {
       if (msg.gen < latest || msg.gen <= stopped) return; // superseded before it started
-      pending = { gen: msg.gen, config: msg.config, loops: msg.loops, report: msg.report };
+      pending = { gen: msg.gen, config: msg.config, loops: msg.loops, report: msg.report, holdMs: msg.holdMs };
       void pump();
     } else if (msg.type === 'report') {
       // Only the newest config waiting is reported on; reports go before claims.

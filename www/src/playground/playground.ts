@@ -63,6 +63,13 @@ export class Playground {
   private finish: (() => void) | null = null;
   /** No progress or frames before this long into a run (ms): a committed edit's run ends soon. */
   private quietMs = 0;
+  /** The run in flight streams no samples before this long (ms): see requestRun. */
+  private holdMs = 0;
+  private streamMs = LIVE_STREAM_MS;
+  /** The report on the run in flight's config, shown with its result (see `validated`). */
+  private heldReport: (FromWorker & { type: 'validated' }) | null = null;
+  /** The run in flight is laid out in the plots (else the previous run is still shown). */
+  private liveShown = false;
   /** The phase of the edit asking for a run ('live': a slider moves: no validation report). */
   private livePhase: EditPhase = 'commit';
   private pinned: Pinned | null = null;
@@ -137,12 +144,9 @@ export class Playground {
    */
   externalEdit(phase: EditPhase, force = false): number {
     this.fromLink = false;
-    if (phase === 'commit') {
-      this.controls.render();
-      this.edits.commit();
-    }
+    if (phase === 'commit') this.controls.render();
     this.livePhase = phase;
-    this.requestRun(force, phase === 'commit');
+    this.requestRun(force, phase === 'commit', phase === 'commit');
     this.livePhase = 'commit';
     return this.runner.current;
   }
@@ -184,17 +188,22 @@ export class Playground {
     this.progress.hidden = s !== 'running';
   }
 
-  /** `linkNow`: a committed edit (the link is rewritten at once, the plots stream slower). */
-  requestRun(force = false, linkNow = true): void {
+  /**
+   * `linkNow`: a committed edit (the link is rewritten at once, the plots stream slower).
+   * `commit`: also record it as one undo step. The run is posted to the workers first: the rest
+   * of the page's bookkeeping (history, link, labels) then overlaps the stepping instead of
+   * delaying it.
+   */
+  requestRun(force = false, linkNow = true, commit = false): void {
     clearTimeout(this.debounce);
-    this.host.changed(linkNow);
-    this.edits?.refresh();
     const { config, index } = this.runConfig();
     const json = JSON.stringify(config);
     if (!force && json === this.lastRunJson) {
       this.editStarted = null;
+      this.afterRunAsked(linkNow, commit);
       return;
     }
+    this.showHeldReport(); // a superseded run's report still says what the form holds
     this.lastRunJson = json;
     this.loopIndex = index;
     // The edit that asked for this run (or the page's start, for the first run).
@@ -202,20 +211,45 @@ export class Playground {
     this.editStarted = null;
     this.reportAsked = this.livePhase !== 'live';
     this.finish = null;
-    const gen = this.runner.run(config, this.reportAsked);
+    // A committed edit's run usually ends within COMMIT_STREAM_MS: its workers hold their
+    // samples until then (a run that ends sooner arrives whole, with no frames in between).
+    this.holdMs = linkNow && this.lastResult ? COMMIT_STREAM_MS : 0;
+    const gen = this.runner.run(config, this.reportAsked, this.holdMs);
+    this.afterRunAsked(linkNow, commit);
     this.statusEl.dataset.runGen = String(gen);
     delete this.statusEl.dataset.firstChunkMs;
     this.statusEl.dataset.askedAt = this.runAskedAt.toFixed(1);
-    // The loops are known from the config: their plots are laid out now, filled as samples come.
+    // The loops are known from the config: their plots are laid out now (or, for a held run,
+    // when its first samples come), filled as samples come.
     this.live = {
       loops: config.loops.map((l, k) => ({ id: l.id, style: loopStyle(index[k] ?? k), observer: l.observer?.type !== 'none', data: noData(l.id) })),
       tEnd: Number(config.integrator?.t_end) || 0,
     };
+    // Loops unchanged since a finished run are in already.
+    this.runner.inFlight?.loops.forEach((d, k) => {
+      const slot = this.live?.loops[k];
+      if (d && slot) slot.data = d;
+    });
+    this.liveShown = false;
     this.quietMs = linkNow ? COMMIT_STREAM_MS : 0;
+    this.streamMs = linkNow ? COMMIT_STREAM_MS : LIVE_STREAM_MS;
     this.progressAt = 0;
-    this.plots.show(this.live, this.ghost(true), this.state.log, this.state.logEst, true, linkNow ? COMMIT_STREAM_MS : LIVE_STREAM_MS, !linkNow);
+    if (this.holdMs === 0) this.showLive(!linkNow);
     this.progress.value = 0;
     this.setStatus('running', 'Running…');
+  }
+
+  private afterRunAsked(linkNow: boolean, commit: boolean): void {
+    if (commit) this.edits.commit();
+    this.host.changed(linkNow);
+    this.edits?.refresh();
+  }
+
+  /** Lays out the run in flight (the previous run faint behind it) for its samples to stream in. */
+  private showLive(firstAtOnce: boolean): void {
+    if (!this.live) return;
+    this.liveShown = true;
+    this.plots.show(this.live, this.ghost(true), this.state.log, this.state.logEst, true, this.streamMs, firstAtOnce);
   }
 
   /** The faint run behind: the pinned one, else (while a new run comes in) the previous one. */
@@ -228,10 +262,9 @@ export class Playground {
     this.fromLink = false;
     if (kind === 'structure') this.controls.render();
     clearTimeout(this.debounce);
-    if (phase === 'commit') this.edits.commit();
     this.livePhase = phase;
     if (phase === 'typing') this.debounce = window.setTimeout(() => this.requestRun(false, false), TYPING_MS);
-    else this.requestRun(false, phase === 'commit');
+    else this.requestRun(false, phase === 'commit', phase === 'commit');
     this.livePhase = 'commit';
   }
 
@@ -251,7 +284,24 @@ export class Playground {
 
   validated(msg: FromWorker & { type: 'validated' }): void {
     this.reportedGen = msg.gen;
+    // A valid config's report usually comes while its run steps: it is shown with the run's
+    // result, in the same frame, rather than in a frame of its own that would take a core
+    // from the workers.
+    if (msg.report.errors.length === 0 && this.live && msg.gen === this.runner.current) {
+      this.heldReport = msg;
+      return;
+    }
     if (msg.report.errors.length === 0) this.finish?.();
+    this.showReport(msg);
+  }
+
+  private showHeldReport(): void {
+    const held = this.heldReport;
+    this.heldReport = null;
+    if (held) this.showReport(held);
+  }
+
+  private showReport(msg: FromWorker & { type: 'validated' }): void {
     if (msg.report.errors.length > 0 && this.fromLink) {
       // A link whose config the core refuses: say why, then show the preset.
       showAlert([
@@ -283,6 +333,12 @@ export class Playground {
     const d = run.loops[index];
     const slot = live.loops[index];
     if (d && slot && slot.data !== d) slot.data = d;
+    // A held run's samples before the hold is over are a worker's last ones: the result, due
+    // any moment, draws them.
+    if (!this.liveShown) {
+      if (performance.now() - this.runAskedAt < this.holdMs) return;
+      this.showLive(true);
+    }
     this.plots.grew();
     // Progress, at most every PROGRESS_MS (each write is a repaint and a commit), whatever
     // plots are on screen; for a committed edit only once its run takes a while.
@@ -296,6 +352,7 @@ export class Playground {
 
   result(msg: RunResult): void {
     const t0 = performance.now();
+    this.showHeldReport();
     this.fromLink = false;
     this.lastResult = msg;
     const styles = this.stylesOf(msg.loops.map((l) => l.id));
@@ -321,18 +378,20 @@ export class Playground {
   /** Every panel is drawn: say so on the frame after (the tests and perf.mjs wait on it). */
   private finished(msg: RunResult): void {
     this.finish = null;
+   
     requestAnimationFrame(() => setTimeout(() => {
       if (this.runner.current !== msg.gen) return; // superseded while drawing
       const latency = performance.now() - this.runAskedAt;
       const diverged = msg.metrics.filter((m) => m.status.state === 'diverged').map((m) => m.id);
       if (diverged.length) this.statusEl.dataset.diverged = diverged.join(',');
       else delete this.statusEl.dataset.diverged;
-      this.setStatus('finished', `Finished: ${msg.loops.length} loop(s), ${msg.metrics[0]?.steps ?? 0} steps each, ${(msg.elapsedMs / 1000).toFixed(2)} s in the core on ${msg.workers} worker(s)${diverged.length ? `; diverged: ${diverged.join(', ')}` : ''}.`);
+      this.setStatus('finished', `Finished: ${msg.loops.length} loop(s), ${msg.metrics[0]?.steps ?? 0} steps each, ${(msg.elapsedMs / 1000).toFixed(2)} s in the core on ${msg.workers} worker(s)${msg.kept ? `; ${msg.kept} unchanged loop(s) shown again from an earlier run` : ''}${diverged.length ? `; diverged: ${diverged.join(', ')}` : ''}.`);
       this.statusEl.dataset.run = String(msg.gen);
       this.statusEl.dataset.latencyMs = latency.toFixed(1);
       this.statusEl.dataset.coreMs = msg.elapsedMs.toFixed(1);
       this.statusEl.dataset.workerMs = msg.wallMs.toFixed(1);
       this.statusEl.dataset.workers = String(msg.workers);
+      this.statusEl.dataset.kept = String(msg.kept);
     }, 0));
   }
 
