@@ -1,6 +1,6 @@
 // The single-file build (issue #9): www/dist/rov-sim.html with everything inlined — the JS and
 // CSS (vite-plugin-singlefile), both workers (blob: URLs of their inlined bundles,
-// core/spawn-inline.ts), the wasm core (gzip + base64, core/wasm-module-inline.ts) and the
+// core/spawn-inline.ts), the wasm core (gzip by zopfli + base64, core/wasm-module-inline.ts) and the
 // boot check. It works opened from file://, uploaded to an LMS, and in an iframe with
 // sandbox="allow-scripts" (an opaque origin, where nothing can be fetched). Its CSP keeps the
 // served site's spirit: only these exact inline scripts and style run (sha-256 hashes), workers
@@ -10,6 +10,7 @@ import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gzipSync } from 'node:zlib';
+import { gzipAsync } from '@gfx/zopfli';
 import { viteSingleFile } from 'vite-plugin-singlefile';
 
 const WWW = join(dirname(fileURLToPath(import.meta.url)), '..');
@@ -26,6 +27,12 @@ export const BUDGET_GZIP = 300 * 1024;
 export const OUT = 'rov-sim.html';
 /** Bytes of the wasm core, gzip-compressed as inlined (printed beside the file's size). */
 let wasmGzip = 0;
+/**
+ * Zopfli's iterations for the inlined wasm: a gzip stream like any other (the page opens it with
+ * DecompressionStream), ~5 % smaller than zlib's level 9 — 11 KB of the file's budget — for
+ * ~5 s of build time; more iterations gain a few bytes more.
+ */
+const ZOPFLI_ITERATIONS = 15;
 
 /**
  * The sources the single file uses instead of the served site's (page and workers): the
@@ -43,10 +50,10 @@ export function singleSources() {
       const r = await this.resolve(source, importer, { ...options, skipSelf: true });
       return r && SWAPS[r.id] ? SWAPS[r.id] : null;
     },
-    load(id) {
+    async load(id) {
       if (id !== '\0' + VIRTUAL) return null;
       const wasm = readFileSync(join(WWW, 'pkg', 'rov_sim_bg.wasm'));
-      const gz = gzipSync(wasm, { level: 9 });
+      const gz = Buffer.from(await gzipAsync(wasm, { numiterations: ZOPFLI_ITERATIONS }));
       wasmGzip = gz.length;
       return `export const WASM_GZIP_BASE64 = ${JSON.stringify(gz.toString('base64'))};`;
     },
@@ -101,7 +108,7 @@ function finish() {
         const gz = gzipSync(html, { level: 9 }).length;
         const kb = (/** @type {number} */ n) => `${(n / 1024).toFixed(1)} KiB`;
         const verdict = gz <= BUDGET_GZIP ? 'within' : 'OVER';
-        console.log(`\n${OUT}: ${kb(raw)} raw, ${kb(gz)} gzip (level 9): ${verdict} the ${kb(BUDGET_GZIP)} budget (the wasm core: ${kb(wasmGzip)} gzip of it)`);
+        console.log(`\n${OUT}: ${kb(raw)} raw, ${kb(gz)} gzip (level 9): ${verdict} the ${kb(BUDGET_GZIP)} budget (the wasm core: ${kb(wasmGzip)} of it, zopfli-gzipped)`);
       },
     },
   };
