@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// An external disturbance. `"type"` selects the kind.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Disturbance {
@@ -20,6 +20,27 @@ pub enum Disturbance {
     Zero {},
     /// A general sum of sinusoids per DOF.
     Sinusoids(SinusoidsDisturbance),
+}
+
+// Deserialize by hand (crate::tagged): the payloads share the instantiation `config::refine` uses.
+impl<'de> Deserialize<'de> for Disturbance {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(variant_identifier, rename_all = "snake_case")]
+        enum Tag {
+            Paper,
+            Constant,
+            Zero,
+            Sinusoids,
+        }
+        let (tag, b) = crate::tagged::read::<D, Tag>(d, "internally tagged enum Disturbance")?;
+        match tag {
+            Tag::Paper => crate::tagged::payload(b).map(Disturbance::Paper),
+            Tag::Constant => crate::tagged::payload(b).map(Disturbance::Constant),
+            Tag::Zero => crate::tagged::payload(b).map(|crate::tagged::NoFields {}| Disturbance::Zero {}),
+            Tag::Sinusoids => crate::tagged::payload(b).map(Disturbance::Sinusoids),
+        }
+    }
 }
 
 /// Eq 29 times `scale` (the paper's `a`: 1 in case 1, 2 in case 2).

@@ -37,6 +37,7 @@ pub mod reference;
 pub mod report;
 pub mod sim;
 pub mod sweep;
+mod tagged;
 #[cfg(feature = "tune")]
 pub mod tune;
 pub mod validate;

@@ -9,13 +9,32 @@ use crate::model::V3;
 use serde::{Deserialize, Serialize};
 
 /// A reference trajectory. `"type"` selects the shape.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Reference {
     Circle(Circle),
     Line(Line),
     FigureEight(FigureEight),
+}
+
+// Deserialize by hand (crate::tagged): the payloads share the instantiation `config::refine` uses.
+impl<'de> Deserialize<'de> for Reference {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(variant_identifier, rename_all = "snake_case")]
+        enum Tag {
+            Circle,
+            Line,
+            FigureEight,
+        }
+        let (tag, b) = crate::tagged::read::<D, Tag>(d, "internally tagged enum Reference")?;
+        match tag {
+            Tag::Circle => crate::tagged::payload(b).map(Reference::Circle),
+            Tag::Line => crate::tagged::payload(b).map(Reference::Line),
+            Tag::FigureEight => crate::tagged::payload(b).map(Reference::FigureEight),
+        }
+    }
 }
 
 /// The paper's circle (eq 28): `x = cx + R cos(ω t)`, `y = cy + R sin(ω t)`,

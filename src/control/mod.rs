@@ -66,7 +66,7 @@ pub trait Controller {
 }
 
 /// Which controller a loop uses, with its gains. `"type"` selects it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ControllerConfig {
@@ -74,6 +74,23 @@ pub enum ControllerConfig {
     Proposed(CfBsmcGains),
     /// Traditional backstepping sliding-mode control, eq 31.
     Traditional(BsmcGains),
+}
+
+// Deserialize by hand (crate::tagged): the payloads share the instantiation `config::refine` uses.
+impl<'de> Deserialize<'de> for ControllerConfig {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(variant_identifier, rename_all = "snake_case")]
+        enum Tag {
+            Proposed,
+            Traditional,
+        }
+        let (tag, b) = crate::tagged::read::<D, Tag>(d, "internally tagged enum ControllerConfig")?;
+        match tag {
+            Tag::Proposed => crate::tagged::payload(b).map(ControllerConfig::Proposed),
+            Tag::Traditional => crate::tagged::payload(b).map(ControllerConfig::Traditional),
+        }
+    }
 }
 
 impl ControllerConfig {

@@ -41,7 +41,7 @@ pub trait Observer {
 }
 
 /// Which observer a loop uses, with its gains. `"type"` selects it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ObserverConfig {
@@ -51,6 +51,25 @@ pub enum ObserverConfig {
     Ftdo(FtdoGains),
     /// High-gain disturbance observer, eq 30.
     Hgdo(HgdoGains),
+}
+
+// Deserialize by hand (crate::tagged): the payloads share the instantiation `config::refine` uses.
+impl<'de> Deserialize<'de> for ObserverConfig {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(variant_identifier, rename_all = "snake_case")]
+        enum Tag {
+            None,
+            Ftdo,
+            Hgdo,
+        }
+        let (tag, b) = crate::tagged::read::<D, Tag>(d, "internally tagged enum ObserverConfig")?;
+        match tag {
+            Tag::None => crate::tagged::payload(b).map(|crate::tagged::NoFields {}| ObserverConfig::None {}),
+            Tag::Ftdo => crate::tagged::payload(b).map(ObserverConfig::Ftdo),
+            Tag::Hgdo => crate::tagged::payload(b).map(ObserverConfig::Hgdo),
+        }
+    }
 }
 
 impl ObserverConfig {
