@@ -211,7 +211,7 @@ pub(crate) fn refine(root: &serde_json::Value, path: &str) -> Option<ConfigError
     use serde::de::DeserializeOwned;
     use serde_json::Value;
     fn inner<T: DeserializeOwned>(v: Value, at: &str) -> Option<ConfigError> {
-        crate::tagged::deserialize_value::<T>(v).err().map(|e| {
+        crate::tagged::deserialize_value::<T>(&v).err().map(|e| {
             let sub = clean_path(&e.path().to_string());
             ConfigError {
                 path: if sub.is_empty() { at.to_string() } else { format!("{at}.{sub}") },

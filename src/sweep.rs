@@ -395,7 +395,9 @@ impl Sweep {
                     }
                 }
             }
-            serde_json::from_value::<config::IntegratorConfig>(j)
+            // Through the path-tracking deserialiser `config::from_value` uses (same outcome):
+            // the module then holds one copy of IntegratorConfig's code.
+            serde_path_to_error::deserialize::<_, config::IntegratorConfig>(&j)
                 .is_ok_and(|ig| crate::validate::integrator_combined_errors(&ig).is_empty())
         };
         let stride = lens[1];

@@ -122,18 +122,21 @@ impl Seen {
 /// An error from [`deserialize_value`].
 pub(crate) type PathError = serde_path_to_error::Error<serde_json::Error>;
 
-/// `T` from an owned `Value`, tracking the path: the one instantiation per payload type that
-/// both this module and `config::refine` call. Never inlined, so that it stays one copy.
+/// `T` from a `Value`, tracking the path: the one instantiation per payload type that both
+/// this module and `config::refine` call. Never inlined, so that it stays one copy. Borrowed,
+/// as `config::from_value` reads a whole scenario: the path-tracking code for the fields
+/// (`f64`, `[f64; 3]`, …) is then shared with the rest of the scenario. (serde_json's owned and
+/// borrowed `Value` deserialisers word every error alike.)
 #[inline(never)]
-pub(crate) fn deserialize_value<T: DeserializeOwned>(v: Value) -> Result<T, PathError> {
+pub(crate) fn deserialize_value<T: DeserializeOwned>(v: &Value) -> Result<T, PathError> {
     serde_path_to_error::deserialize(v)
 }
 
 /// Whether `T` takes a value, and its error: what the emulation below probes with, so that
 /// the emulation itself is compiled once, not per payload type.
-type Probe = fn(Value) -> Result<(), PathError>;
+type Probe = fn(&Value) -> Result<(), PathError>;
 
-fn probe<T: DeserializeOwned>(v: Value) -> Result<(), PathError> {
+fn probe<T: DeserializeOwned>(v: &Value) -> Result<(), PathError> {
     deserialize_value::<T>(v).map(drop)
 }
 
@@ -142,12 +145,12 @@ fn probe<T: DeserializeOwned>(v: Value) -> Result<(), PathError> {
 pub(crate) fn payload<T: DeserializeOwned, E: de::Error>(b: Buffered) -> Result<T, E> {
     let value = check(b, probe::<T>).map_err(E::custom)?;
     // Checked just now; deserialising twice keeps the per-type code to these two calls.
-    deserialize_value::<T>(value).map_err(|e| E::custom(e.into_inner()))
+    deserialize_value::<T>(&value).map_err(|e| E::custom(e.into_inner()))
 }
 
 /// The payload if `T` (behind `probe`) takes it, else the message serde's `Content` gives.
 fn check(b: Buffered, probe: Probe) -> Result<Value, String> {
-    match probe(b.value.clone()) {
+    match probe(&b.value) {
         Ok(()) if b.seen.duplicates.is_empty() => Ok(b.value),
         Ok(()) => Err(replay_duplicates(b.value, b.seen.duplicates, probe)),
         Err(e) => Err(content_message(b.value, e, probe)),
@@ -156,7 +159,7 @@ fn check(b: Buffered, probe: Probe) -> Result<Value, String> {
 
 /// Whether `T` takes `value`, with `Content`'s message if not.
 fn attempt(value: Value, probe: Probe) -> Result<(), String> {
-    match probe(value.clone()) {
+    match probe(&value) {
         Ok(()) => Ok(()),
         Err(e) => Err(content_message(value, e, probe)),
     }
@@ -193,7 +196,7 @@ fn content_message(value: Value, e: PathError, probe: Probe) -> String {
             Some(Value::Array(list)) => list.truncate(k),
             _ => return message,
         }
-        match probe(cut) {
+        match probe(&cut) {
             Err(e) if same(k, &e) => continue,
             _ => {
                 let what = if k == 1 { "1 element".to_string() } else { format!("{k} elements") };

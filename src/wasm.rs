@@ -554,8 +554,8 @@ pub fn stability_conditions(
     if let Some(o) = j.as_object_mut() {
         o.remove("type");
     }
-    // Owned, as a tagged payload is read (crate::tagged): the same compiled code.
-    let g: crate::control::CfBsmcGains = crate::tagged::deserialize_value(j).map_err(|e| {
+    // As a tagged payload is read (crate::tagged): the same compiled code.
+    let g: crate::control::CfBsmcGains = crate::tagged::deserialize_value(&j).map_err(|e| {
         error(ConfigError { path: config::clean_path(&e.path().to_string()), message: e.inner().to_string() })
     })?;
     to_js(&crate::control::StabilityConditions::of(&g))
