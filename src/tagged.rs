@@ -4,10 +4,11 @@
 //!
 //! Why not `#[derive(Deserialize)]` with `#[serde(tag = "type")]`: serde buffers the object in
 //! its private `Content` and compiles every payload type's `Deserialize` once more for that
-//! buffer, while [`crate::config::refine`] already compiles each payload type for an owned
-//! [`serde_json::Value`] (to recover the path inside the payload). Here the object is buffered
-//! as a `Value` and the payload goes through that same instantiation
-//! (`serde_path_to_error::deserialize::<Value, T>`): one copy of each payload's code in the
+//! buffer, while [`crate::config::refine`] compiles each payload type for a
+//! [`serde_json::Value`] as well (to recover the path inside the payload). Here the object is
+//! buffered as a `Value` and the payload goes through one instantiation,
+//! [`deserialize_value`] (`serde_path_to_error` over `&Value`, as `config::from_value` reads
+//! the rest of a scenario), which `refine` calls too: one copy of each payload's code in the
 //! wasm module instead of two.
 //!
 //! The outer behaviour is serde's: the same `expecting` text ("internally tagged enum …"),
