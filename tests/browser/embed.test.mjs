@@ -10,7 +10,7 @@ import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { DIST, HOST_PAGE, PALETTE, canvasInk, launch, openPage, requirePrerequisites, runNative, startHost, startSite } from './helpers.mjs';
+import { DIST, HOST_PAGE, PALETTE, canvasInk, launch, openPage, requirePrerequisites, runNative, startHost, startSite, waitFinished } from './helpers.mjs';
 
 let site, host, browser, fileHost;
 const SINGLE = join(DIST, 'rov-sim.html');
@@ -236,6 +236,21 @@ test('the example course page (examples/course-page.html, from file://) drives i
     await page.click('#claims');
     await page.waitForSelector('#claims-list li', { timeout: 60_000 });
     assert.equal(await page.locator('#claims-list li').count(), 5);
+    assert.deepEqual(page.problems, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test('rov-sim.html from file://: the Fair comparison tab says where to find it instead of a form that cannot run', async () => {
+  const page = await openPage(browser.context, `${pathToFileURL(SINGLE).href}#p=case1`);
+  try {
+    await waitFinished(page);
+    await page.click('#tab-tune');
+    const note = page.locator('#view-tune .single-file-note');
+    assert.ok(await note.isVisible());
+    assert.match(await note.textContent(), /tuning module .* leaves out/);
+    assert.equal(await page.locator('#view-tune input, #view-tune select, #view-tune button').count(), 0, 'no controls that could not run');
     assert.deepEqual(page.problems, []);
   } finally {
     await page.close();

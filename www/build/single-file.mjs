@@ -68,6 +68,21 @@ export function singleSources() {
 /** @param {string} text */
 const sha256 = (text) => `'sha256-${createHash('sha256').update(text, 'utf8').digest('base64')}'`;
 
+/**
+ * The single file leaves the Fair comparison's tuning module out (main.ts): its tab keeps the
+ * heading and what the view does, and says where to find it, instead of a form that could not
+ * run (and ~0.9 KB of the budget).
+ */
+export const TUNE_NOTE = 'The Fair comparison view needs its own tuning module (about 380 KB gzip), which this single file leaves out to stay small. Open the served playground (make play) for it, or run rov-sim tune natively: the results are the same bytes.';
+
+/** @param {string} html */
+function withoutTuneForm(html) {
+  const start = html.indexOf('<p id="tune-base"');
+  const end = start < 0 ? -1 : html.indexOf('</section>', start);
+  if (start < 0 || end < 0) throw new Error('index.html no longer has the Fair comparison view\'s form (<p id="tune-base"> … </section>): update build/single-file.mjs');
+  return `${html.slice(0, start)}<p class="single-file-note" role="note">${TUNE_NOTE}</p>\n  ${html.slice(end)}`;
+}
+
 /** Inlines the boot check, then (after vite-plugin-singlefile) adds the CSP and renames. */
 /** @returns {import('vite').Plugin} */
 function finish() {
@@ -76,8 +91,8 @@ function finish() {
     enforce: 'post',
     transformIndexHtml: {
       order: 'post',
-      handler: (/** @type {string} */ html) => html.replace('<script src="./boot-check.js" defer></script>',
-        `<script>${readFileSync(join(WWW, 'public', 'boot-check.js'), 'utf8').trim()}</script>`),
+      handler: (/** @type {string} */ html) => withoutTuneForm(html.replace('<script src="./boot-check.js" defer></script>',
+        `<script>${readFileSync(join(WWW, 'public', 'boot-check.js'), 'utf8').trim()}</script>`)),
     },
     generateBundle: {
       order: 'post',

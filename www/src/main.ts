@@ -17,7 +17,7 @@ import { compactMap, DEFAULT_MAP, parseMap, type MapSettings } from './robustnes
 import { Robustness, type Base } from './robustness/robustness';
 import { hideAlert, sentence, showAlert } from './shared/alert';
 import { hideBanner, showBanner } from './shared/banner';
-import { byId, h } from './shared/dom';
+import { byId } from './shared/dom';
 import { clone } from './shared/paths';
 import { applyPatch, decodeLink, diff, encodeLink, type Panel, type View } from './shared/share';
 import { Tabs, type TabName } from './shared/tabs';
@@ -159,14 +159,8 @@ function openTune(): void {
   // The single file (rov-sim.html) leaves the tuning module out: it alone is ~380 KB gzip, more
   // than the file's whole budget. Vite replaces MODE at build time, so the import below is
   // not even in that build.
-  if (import.meta.env.MODE === 'single') {
-    const view = byId('view-tune');
-    if (!view.querySelector('.single-file-note')) {
-      view.prepend(h('p', { class: 'single-file-note', role: 'note' },
-        'The Fair comparison view needs its own tuning module (about 380 KB gzip), which this single file leaves out to stay small. Open the served playground (make play) for it, or run rov-sim tune natively: the results are the same bytes.'));
-    }
-    return;
-  }
+  // Its tab says so instead (build/single-file.mjs writes the note in place of the form).
+  if (import.meta.env.MODE === 'single') return;
   tuneLoading = import('./tune/tune-view').then(({ TuneView }) => {
     tune = new TuneView({
       base: baseInfo,
