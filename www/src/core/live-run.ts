@@ -83,12 +83,17 @@ export class LiveRun {
 
   add(c: Chunk): void {
     let l = this.loops[c.index];
+    const n = c.count;
     if (!l) {
       const names = c.names ?? [];
-      l = { id: c.id, names, units: c.units ?? names.map(() => ''), channels: names.map(() => pool.take(c.total)), length: 0, total: c.total };
+      // A loop that arrives whole (a held run: see the `run` message) keeps the transferred
+      // buffer itself, one view per channel, instead of a copy.
+      const whole = c.start === 0 && n === c.total;
+      const channels = names.map((_, k) => (whole ? c.data.subarray(k * n, (k + 1) * n) : pool.take(c.total)));
+      l = { id: c.id, names, units: c.units ?? names.map(() => ''), channels, length: whole ? n : 0, total: c.total };
       this.loops[c.index] = l;
+      if (whole) return;
     }
-    const n = c.count;
     for (let k = 0; k < l.channels.length; k++) l.channels[k].set(c.data.subarray(k * n, (k + 1) * n), c.start);
     l.length = c.start + n;
   }
