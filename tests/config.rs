@@ -353,3 +353,60 @@ fn a_field_name_with_brackets_is_named_not_a_panic() {
         }
     }
 }
+
+/// The tagged config enums (`{"type": …}`) are read by src/tagged.rs, not serde's derive; a
+/// file and the wasm API (a JS object, read as a `Value`) must get serde's own wording, at
+/// the same paths, for the tag's mistakes and for mistakes inside the payload (those that a
+/// `Value` does not keep, duplicate keys, included).
+#[test]
+fn tagged_enum_errors_keep_serde_wording_from_text_and_from_values() {
+    let base = Scenario::paper_case(1).to_json();
+    let ctrl = r#""type": "proposed","#;
+    assert!(base.contains(ctrl));
+    let text_error = |text: &str| {
+        let e = config::from_json(text).unwrap_err();
+        (e.path, e.message.split(" at line ").next().unwrap().to_string())
+    };
+    let value_error = |edit: &dyn Fn(&mut Value)| {
+        let mut v: Value = serde_json::from_str(&base).unwrap();
+        edit(&mut v);
+        let e = config::from_value(&v).unwrap_err();
+        (e.path, e.message)
+    };
+    let at = |p: &str, m: &str| (p.to_string(), m.to_string());
+    let ctl = "loops[0].controller";
+    // Duplicates exist only in text.
+    assert_eq!(
+        text_error(&base.replacen(ctrl, &format!("{ctrl} \"k3\": [1, 1, 1],"), 1)),
+        at(ctl, "duplicate field `k3`")
+    );
+    assert_eq!(text_error(&base.replacen(ctrl, &format!("{ctrl} {ctrl}"), 1)), at(ctl, "duplicate field `type`"));
+    for (edit, want) in [
+        (
+            Box::new(|v: &mut Value| drop(v["loops"][0]["controller"].as_object_mut().unwrap().remove("type")))
+                as Box<dyn Fn(&mut Value)>,
+            at(ctl, "missing field `type`"),
+        ),
+        (
+            Box::new(|v: &mut Value| v["loops"][0]["controller"]["type"] = json!("foo")),
+            at(&format!("{ctl}.type"), "unknown variant `foo`, expected `proposed` or `traditional`"),
+        ),
+        (
+            Box::new(|v: &mut Value| v["loops"][0]["controller"] = json!("proposed")),
+            at(ctl, "invalid type: string \"proposed\", expected internally tagged enum ControllerConfig"),
+        ),
+        (
+            Box::new(|v: &mut Value| v["loops"][0]["controller"]["k3"] = json!("x")),
+            at(&format!("{ctl}.k3"), "invalid type: string \"x\", expected an array of length 3"),
+        ),
+        (
+            Box::new(|v: &mut Value| v["loops"][0]["observer"]["nope"] = json!(1)),
+            at("loops[0].observer.nope", "unknown field `nope`, expected one of `k1`, `k2`, `beta1`, `beta2`"),
+        ),
+    ] {
+        let mut v: Value = serde_json::from_str(&base).unwrap();
+        edit(&mut v);
+        assert_eq!(text_error(&v.to_string()), want, "from text");
+        assert_eq!(value_error(&|x| *x = v.clone()), want, "from a value");
+    }
+}
