@@ -6,11 +6,12 @@
 // re-run; foreign, malformed, oversized and unknown messages change nothing and raise no error.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { DIST, HOST_PAGE, PALETTE, canvasInk, launch, openPage, requirePrerequisites, runNative, startHost, startSite, waitFinished } from './helpers.mjs';
+import { execFileSync } from 'node:child_process';
+import { DIST, HOST_PAGE, NATIVE, PALETTE, canvasInk, downloadOf, launch, openPage, requirePrerequisites, runNative, startHost, startSite, waitFinished } from './helpers.mjs';
 
 let site, host, browser, fileHost;
 const SINGLE = join(DIST, 'rov-sim.html');
@@ -251,6 +252,38 @@ test('rov-sim.html from file://: the Fair comparison tab says where to find it i
     assert.ok(await note.isVisible());
     assert.match(await note.textContent(), /tuning module .* leaves out/);
     assert.equal(await page.locator('#view-tune input, #view-tune select, #view-tune button').count(), 0, 'no controls that could not run');
+    assert.deepEqual(page.problems, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test('rov-sim.html from file://: the Robustness view runs a map in its blob: workers, and its CSV equals the native sweep\'s', async () => {
+  const short = Buffer.from(JSON.stringify([['integrator.t_end', 5]]), 'utf8').toString('base64url');
+  const page = await openPage(browser.context, `${pathToFileURL(SINGLE).href}#p=case1&c=${short}`);
+  try {
+    await waitFinished(page);
+    await page.click('#tab-robust');
+    for (const key of ['num0', 'num1']) {
+      await page.fill(`[data-map="${key}"]`, '3');
+      await page.press(`[data-map="${key}"]`, 'Enter');
+    }
+    await page.waitForFunction(() => /^3 × 3 = 9 point/.test(document.getElementById('map-summary').textContent));
+    await page.click('#map-run');
+    await page.waitForFunction(() => document.getElementById('map-status').dataset.state === 'finished', null, { timeout: 60_000, polling: 50 });
+    const csv = (await downloadOf(page, '#map-csv')).bytes.toString('utf8');
+    const spec = JSON.parse((await downloadOf(page, '#map-spec')).bytes.toString('utf8'));
+    assert.equal(spec.axes.length, 2);
+    const dir = mkdtempSync(join(tmpdir(), 'rov-single-map-'));
+    try {
+      writeFileSync(join(dir, 'spec.json'), JSON.stringify(spec));
+      execFileSync(NATIVE, ['sweep', '--spec', join(dir, 'spec.json'), '--out', join(dir, 'map.csv'), '--quiet'], { stdio: ['ignore', 'ignore', 'pipe'] });
+      const native = readFileSync(join(dir, 'map.csv'), 'utf8');
+      assert.equal(native.trimEnd().split('\n').length, 1 + 9 * 3);
+      assert.equal(csv, native);
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
     assert.deepEqual(page.problems, []);
   } finally {
     await page.close();
