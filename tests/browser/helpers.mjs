@@ -86,16 +86,12 @@ export async function openPage(context, url, { viewport } = {}) {
   return page;
 }
 
-/**
- * Waits until the run numbered above `after` is drawn (status data-state="finished"). The
- * tests poll every 50 ms; perf.mjs passes polling 'raf' (every frame), so that its figures
- * carry no polling delay.
- */
-export async function waitFinished(page, after = 0, timeout = 60_000, polling = 50) {
+/** Waits until the run numbered above `after` is drawn (status data-state="finished"). */
+export async function waitFinished(page, after = 0, timeout = 60_000) {
   await page.waitForFunction((n) => {
     const s = document.getElementById('status');
     return s && s.dataset.state === 'finished' && Number(s.dataset.run ?? 0) > n;
-  }, after, { timeout, polling });
+  }, after, { timeout, polling: 50 });
   return Number(await page.getAttribute('#status', 'data-run'));
 }
 

@@ -86,6 +86,23 @@ const stat = (xs, unit = 'ms') => {
   return `median ${q(0.5).toFixed(0)} ${unit} (min ${s[0].toFixed(0)}, max ${s[s.length - 1].toFixed(0)}, 90th percentile ${q(0.9).toFixed(0)}; ${s.length} samples)`;
 };
 
+/**
+ * Resolves when #status says run > `after` finished: a MutationObserver in the page, so the
+ * driver learns it at once and nothing polls (polling every frame would itself keep the page
+ * producing frames, on the cores the run needs; every 50 ms would add up to 50 ms).
+ */
+const finishedAfter = (page, after) => page.evaluate((n) => new Promise((resolve) => {
+  const s = document.getElementById('status');
+  const done = () => s.dataset.state === 'finished' && Number(s.dataset.run ?? 0) > n;
+  if (done()) return resolve();
+  const mo = new MutationObserver(() => {
+    if (!done()) return;
+    mo.disconnect();
+    resolve();
+  });
+  mo.observe(s, { attributes: true, attributeFilter: ['data-state', 'data-run'] });
+}), after);
+
 requirePrerequisites({ cli: false });
 const site = await startSite();
 const browser = await launch();
@@ -129,7 +146,7 @@ try {
       const start = Date.now();
       await input.fill(String(value(k)));
       await input.press('Enter');
-      await waitFinished(page, before, 60_000, 'raf');
+      await finishedAfter(page, before);
       const wall = Date.now() - start;
       ds = await page.$eval('#status', (s) => ({ ...s.dataset }));
       if (k === 0) continue; // warm-up (JIT, first rebuild of the charts)
