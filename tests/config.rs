@@ -367,10 +367,8 @@ fn tagged_enum_errors_keep_serde_wording_from_text_and_from_values() {
         let e = config::from_json(text).unwrap_err();
         (e.path, e.message.split(" at line ").next().unwrap().to_string())
     };
-    let value_error = |edit: &dyn Fn(&mut Value)| {
-        let mut v: Value = serde_json::from_str(&base).unwrap();
-        edit(&mut v);
-        let e = config::from_value(&v).unwrap_err();
+    let value_error = |v: &Value| {
+        let e = config::from_value(v).unwrap_err();
         (e.path, e.message)
     };
     let at = |p: &str, m: &str| (p.to_string(), m.to_string());
@@ -407,6 +405,6 @@ fn tagged_enum_errors_keep_serde_wording_from_text_and_from_values() {
         let mut v: Value = serde_json::from_str(&base).unwrap();
         edit(&mut v);
         assert_eq!(text_error(&v.to_string()), want, "from text");
-        assert_eq!(value_error(&|x| *x = v.clone()), want, "from a value");
+        assert_eq!(value_error(&v), want, "from a value");
     }
 }

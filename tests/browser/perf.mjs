@@ -2,7 +2,9 @@
 // By hand: `node tests/browser/perf.mjs [--runs N]` (after `make site`). A benchmark that prints
 // figures, not a test. In headless Chromium, Case 1's three loops at default settings:
 //  1. a committed edit (fill + Enter) until #status has data-state="finished" and a larger
-//     data-run (every panel redrawn) — median and range, as the test driver sees it;
+//     data-run (every panel redrawn) — median and range, as the test driver sees it — for
+//     two kinds of edit: a gain of loop 1 (the other loops are shown again, unchanged) and
+//     the model error μ, which every loop shares (all three are stepped);
 //  2. while dragging a slider: the interval between visible updates of the plots, and the
 //     time from each input event to the first pixels of its run (the first frame that draws
 //     samples of that run);

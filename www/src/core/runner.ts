@@ -34,7 +34,7 @@ const KEPT_LOOPS = 8;
  * What a loop's result depends on: the whole config with only that loop, exactly what a
  * worker would run for it alone.
  */
-export const loopKey = (config: Scenario, loop: LoopConfig): string => JSON.stringify({ ...config, loops: [loop] });
+const loopKey = (config: Scenario, loop: LoopConfig): string => JSON.stringify({ ...config, loops: [loop] });
 
 /** Workers for runs: one per core, at most `MAX_WORKERS` (a run has at most 8 loops). */
 const MAX_WORKERS = 8;
@@ -69,6 +69,8 @@ export class Runner {
   private liveKeys: string[] = [];
   private claimsAsked = new Set<string>();
   private reporting = true;
+  /** The newest run whose config's report is in, and how many errors it named. */
+  private reported = { gen: 0, errors: 0 };
   /** A worker could not build its loops: said unless the report explains it. */
   private heldError: string | null = null;
 
@@ -184,6 +186,7 @@ export class Runner {
         break;
       case 'validated':
         if (m.gen !== this.gen) break;
+        this.reported = { gen: m.gen, errors: m.report.errors.length };
         if (m.report.errors.length > 0) this.stop();
         else if (this.heldError) this.fail(this.heldError);
         this.heldError = null;
@@ -207,8 +210,12 @@ export class Runner {
           else this.on.error(m.message, false);
         }
         else if (m.gen === this.gen) {
-          // Wait for the report when one is coming: it names every bad field.
-          if (this.reporting) {
+          // Wait for the report when one is coming: it names every bad field. It is asked for
+          // with the run, so it may be in already: if it named the problem, that is said; if
+          // it found none, the worker's error is the news.
+          if (this.reporting && this.reported.gen === this.gen) {
+            if (this.reported.errors === 0) this.fail(m.message);
+          } else if (this.reporting) {
             this.heldError = m.message;
             this.stop();
           } else this.fail(m.message);

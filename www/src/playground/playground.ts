@@ -385,7 +385,7 @@ export class Playground {
       const diverged = msg.metrics.filter((m) => m.status.state === 'diverged').map((m) => m.id);
       if (diverged.length) this.statusEl.dataset.diverged = diverged.join(',');
       else delete this.statusEl.dataset.diverged;
-      this.setStatus('finished', `Finished: ${msg.loops.length} loop(s), ${msg.metrics[0]?.steps ?? 0} steps each, ${(msg.elapsedMs / 1000).toFixed(2)} s in the core on ${msg.workers} worker(s)${msg.kept ? `; ${msg.kept} unchanged loop(s) shown again from an earlier run` : ''}${diverged.length ? `; diverged: ${diverged.join(', ')}` : ''}.`);
+      this.setStatus('finished', `Finished: ${msg.loops.length} loop(s), ${msg.metrics[0]?.steps ?? 0} steps each, ${msg.workers > 0 ? `${(msg.elapsedMs / 1000).toFixed(2)} s in the core on ${msg.workers} worker(s)` : 'nothing to recompute'}${msg.kept ? `; ${msg.kept} unchanged loop(s) shown again from an earlier run` : ''}${diverged.length ? `; diverged: ${diverged.join(', ')}` : ''}.`);
       this.statusEl.dataset.run = String(msg.gen);
       this.statusEl.dataset.latencyMs = latency.toFixed(1);
       this.statusEl.dataset.coreMs = msg.elapsedMs.toFixed(1);
