@@ -289,9 +289,35 @@ impl WasmSimulation {
         Self::create(config, false)
     }
 
+    /// Like the constructor, reading the reference and disturbance from `signals` where an
+    /// earlier run left them for the same signals and time grid (any gains, μ or disturbance
+    /// scale), and filling in the rest as it steps; `returnSignals` hands them back for the
+    /// next run. The numbers are the same as the constructor's, bit for bit.
+    #[wasm_bindgen(js_name = withSignals)]
+    pub fn with_signals(
+        #[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue,
+        signals: &mut WasmSignalCache,
+    ) -> Result<WasmSimulation, Throw> {
+        let scenario = scenario_from_js(&config).map_err(error)?;
+        Self::started(Simulation::with_signals(scenario, SimOptions { record: true }, &mut signals.table))
+    }
+
+    /// Gives `signals` the table this run filled (every sample its steps so far needed); the
+    /// run goes on computing its own. Does nothing for a run made by the constructor.
+    #[wasm_bindgen(js_name = returnSignals)]
+    pub fn return_signals(&mut self, signals: &mut WasmSignalCache) {
+        if let Some(t) = self.inner.take_signals() {
+            signals.table = Some(t);
+        }
+    }
+
     fn create(config: JsValue, record: bool) -> Result<WasmSimulation, Throw> {
         let scenario = scenario_from_js(&config).map_err(error)?;
-        let inner = Simulation::with_options(scenario, SimOptions { record }).map_err(error)?;
+        Self::started(Simulation::with_options(scenario, SimOptions { record }))
+    }
+
+    fn started(sim: Result<Simulation, ConfigError>) -> Result<WasmSimulation, Throw> {
+        let inner = sim.map_err(error)?;
         for w in inner.warnings() {
             // A console.warn that throws must not stop the run.
             let _ = rov_warn(&format!("rov-sim: {w}"));
@@ -415,6 +441,35 @@ impl WasmSimulation {
             let ids: Vec<&str> = self.inner.loops().iter().map(|l| l.id()).collect();
             error(format!("unknown loop {}; loops are {}", quoted(loop_id), ids.join(", ")))
         })
+    }
+}
+
+/// The reference and disturbance signals of a run on its time grid, kept between runs (see
+/// `Simulation.withSignals`): a worker holds one, so an edit that changes neither the signals
+/// nor the grid steps the loops only.
+#[wasm_bindgen(js_name = SignalCache)]
+#[derive(Default)]
+pub struct WasmSignalCache {
+    table: Option<crate::sim::exo::ExoTable>,
+}
+
+#[wasm_bindgen(js_class = SignalCache)]
+impl WasmSignalCache {
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> WasmSignalCache {
+        Self::default()
+    }
+
+    /// Time points held (two per step, plus t = 0), 0 when empty.
+    #[wasm_bindgen(getter)]
+    pub fn samples(&self) -> f64 {
+        self.table.as_ref().map_or(0, |t| t.len()) as f64
+    }
+
+    /// Bytes of wasm memory the table takes.
+    #[wasm_bindgen(getter)]
+    pub fn bytes(&self) -> f64 {
+        self.table.as_ref().map_or(0, |t| t.bytes()) as f64
     }
 }
 

@@ -10,6 +10,11 @@
 //! `a · Σ` exactly as [`DisturbanceSignal::at`] computes it, so a sweep over
 //! `disturbance.scale` still gets the same bits as single runs. Times are `k·dt` and
 //! `(k + 0.5)·dt`, never accumulated.
+//!
+//! A table can also be filled by the run that uses it, chunk by chunk, and handed to the
+//! next run ([`Simulation::with_signals`](super::simulation::Simulation::with_signals)): the
+//! playground's workers keep one across edits, so an edit that leaves the reference, the
+//! disturbance's shape and the grid alone (a gain, μ, the scale `a`) steps the loops only.
 
 use crate::config::Scenario;
 use crate::disturbance::DisturbanceSignal;
@@ -55,19 +60,48 @@ impl ExoTable {
     /// The table for `s`'s reference, disturbance shape and grid, or `None` when the run is
     /// longer than [`MAX_TABLE_SAMPLES`] allows.
     pub fn new(s: &Scenario) -> Option<Self> {
+        let mut t = Self::empty(s)?;
+        t.fill_to(t.full_len());
+        Some(t)
+    }
+
+    /// A table for `s` holding no samples yet: runs fill it as they go
+    /// ([`ExoSource::chunk`]). `None` when the run is longer than [`MAX_TABLE_SAMPLES`].
+    pub fn empty(s: &Scenario) -> Option<Self> {
         let key = Key::of(s);
         let len = 2 * key.n_steps as usize + 1;
         if len > MAX_TABLE_SAMPLES {
             return None;
         }
-        let (mut reference, mut tau_base) = (Vec::with_capacity(len), Vec::with_capacity(len));
-        for i in 0..len as u64 {
-            let t = if i % 2 == 0 { (i / 2) as f64 * key.dt } else { ((i / 2) as f64 + 0.5) * key.dt };
-            reference.push(key.reference.sample(t));
-            let b = key.disturbance.at(t);
-            tau_base.push([b.x, b.y, b.z]);
+        Some(Self { key, reference: Vec::with_capacity(len), tau_base: Vec::with_capacity(len) })
+    }
+
+    fn full_len(&self) -> usize {
+        2 * self.key.n_steps as usize + 1
+    }
+
+    /// Computes the samples up to index `len` (exclusive) that are not in yet.
+    fn fill_to(&mut self, len: usize) {
+        for i in self.reference.len() as u64..len.min(self.full_len()) as u64 {
+            let t = if i % 2 == 0 { (i / 2) as f64 * self.key.dt } else { ((i / 2) as f64 + 0.5) * self.key.dt };
+            self.reference.push(self.key.reference.sample(t));
+            let b = self.key.disturbance.at(t);
+            self.tau_base.push([b.x, b.y, b.z]);
         }
-        Some(Self { key, reference, tau_base })
+    }
+
+    /// Samples held: `2k + 1` once the first `k` steps are in.
+    pub fn len(&self) -> usize {
+        self.reference.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.reference.is_empty()
+    }
+
+    /// Bytes of memory the samples take (allocated, whether filled or not).
+    pub fn bytes(&self) -> usize {
+        self.reference.capacity() * std::mem::size_of::<RefSample>() + self.tau_base.capacity() * 24
     }
 
     /// Whether `s` has this table's reference, disturbance shape (any scale) and grid.
@@ -81,14 +115,21 @@ impl ExoTable {
     }
 }
 
-/// Where a simulation takes its signals from: a shared table, or computed chunk by chunk.
+/// Where a simulation takes its signals from: a shared (full) table, a table it fills as it
+/// goes, or computed chunk by chunk.
 pub(crate) struct ExoSource {
     reference: Reference,
     disturbance: DisturbanceSignal,
     dt: f64,
     mid: bool,
-    table: Option<std::sync::Arc<ExoTable>>,
+    table: Table,
     buf: Vec<ExoPair>,
+}
+
+enum Table {
+    None,
+    Shared(std::sync::Arc<ExoTable>),
+    Own(Box<ExoTable>),
 }
 
 /// Steps per chunk: 256 pairs are 48 KiB, within a core's L2 cache.
@@ -101,8 +142,33 @@ impl ExoSource {
             disturbance: DisturbanceSignal::new(&s.disturbance),
             dt: s.integrator.dt,
             mid: s.integrator.method == crate::sim::integrator::Method::Rk4,
-            table: table.filter(|t| t.fits(s)),
+            table: table.filter(|t| t.fits(s)).map_or(Table::None, Table::Shared),
             buf: Vec::with_capacity(CHUNK as usize),
+        }
+    }
+
+    /// Takes its signals from `table`, filling it as the run goes: `table` when it fits `s`,
+    /// else a new one (none for a run too long for a table, or not RK4, whose steps have no
+    /// mid-step samples to share).
+    pub fn filling(s: &Scenario, table: Option<ExoTable>) -> Self {
+        let mut src = Self::new(s, None);
+        if src.mid {
+            if let Some(t) = table.filter(|t| t.fits(s)).or_else(|| ExoTable::empty(s)) {
+                src.table = Table::Own(Box::new(t));
+            }
+        }
+        src
+    }
+
+    /// The table this source fills, if any, with the samples it has so far; the source then
+    /// computes its signals itself (the same numbers).
+    pub fn take_table(&mut self) -> Option<ExoTable> {
+        match std::mem::replace(&mut self.table, Table::None) {
+            Table::Own(t) => Some(*t),
+            other => {
+                self.table = other;
+                None
+            }
         }
     }
 
@@ -114,8 +180,16 @@ impl ExoSource {
     pub fn chunk(&mut self, k: u64, n: u64) -> &[ExoPair] {
         self.buf.clear();
         let dt = self.dt;
+        if let Table::Own(tab) = &mut self.table {
+            tab.fill_to(2 * (k + n) as usize + 1);
+        }
+        let table = match &self.table {
+            Table::None => None,
+            Table::Shared(t) => Some(&**t),
+            Table::Own(t) => Some(&**t),
+        };
         for j in k..k + n {
-            let pair = match &self.table {
+            let pair = match table {
                 Some(tab) => {
                     let s = self.disturbance.scale();
                     [tab.get(2 * j as usize + 1, s), tab.get(2 * j as usize + 2, s)]
@@ -164,6 +238,77 @@ mod tests {
                 assert_eq!(ra.channel("taud_u"), rb.channel("taud_u"));
             }
         }
+    }
+
+    fn same_bits(a: &Simulation, b: &Simulation, what: &str) {
+        assert_eq!(a.steps_done(), b.steps_done(), "{what}");
+        for (la, lb) in a.loops().iter().zip(b.loops()) {
+            let bits = |v: Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(la.state()), bits(lb.state()), "{what}, {}", la.id());
+            assert_eq!(format!("{:?}", la.metrics()), format!("{:?}", lb.metrics()), "{what}, {}", la.id());
+            let (ra, rb) = (la.recorder().unwrap(), lb.recorder().unwrap());
+            for c in ["taud_u", "x", "tau_r"] {
+                assert_eq!(bits(ra.channel(c).unwrap().to_vec()), bits(rb.channel(c).unwrap().to_vec()), "{what}, {c}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_table_filled_by_one_run_and_reused_by_the_next_gives_the_same_bits() {
+        let mut base = Scenario::paper_case(1);
+        base.integrator.t_end = 1.0;
+        let mut signals = None;
+        // A run cancelled after 300 steps leaves a table of its first 300 steps…
+        let mut first = Simulation::with_signals(base.clone(), SimOptions::default(), &mut signals).unwrap();
+        assert!(signals.is_none(), "the run holds the table");
+        first.step(300);
+        signals = first.take_signals();
+        assert_eq!(signals.as_ref().map(ExoTable::len), Some(601));
+        // …that the next run (another scale, μ and gain: the same signals) reads and extends.
+        let mut s = base.clone();
+        s.disturbance = Disturbance::paper(2.5);
+        s.plant.model_error = 0.3;
+        match &mut s.loops[0].controller {
+            crate::control::ControllerConfig::Proposed(g) => g.k2 = [7.0; 3],
+            other => panic!("loop 1 of case 1 is the proposed controller, not {other:?}"),
+        }
+        let mut second = Simulation::with_signals(s.clone(), SimOptions::default(), &mut signals).unwrap();
+        second.run();
+        same_bits(&second, &run(&s, None), "a partial table, extended");
+        signals = second.take_signals();
+        assert_eq!(signals.as_ref().map(ExoTable::len), Some(2001), "the whole run is in");
+        // A full table, read only; the first run goes on without it, computing its signals.
+        let mut third = Simulation::with_signals(base.clone(), SimOptions::default(), &mut signals).unwrap();
+        third.run();
+        same_bits(&third, &run(&base, None), "a full table");
+        first.run();
+        same_bits(&first, &run(&base, None), "a run whose table was taken midway");
+        // Another reference does not fit: the table is replaced by one of its own signals.
+        signals = third.take_signals();
+        let mut other = base.clone();
+        other.reference = Reference::Line(Line { start: [0.0, 0.0], velocity: [0.1, 0.0], heading_offset: 0.0 });
+        let mut fourth = Simulation::with_signals(other.clone(), SimOptions::default(), &mut signals).unwrap();
+        fourth.run();
+        same_bits(&fourth, &run(&other, None), "another reference");
+        let t = fourth.take_signals().unwrap();
+        assert!(t.fits(&other) && !t.fits(&base) && t.len() == 2001);
+    }
+
+    #[test]
+    fn an_invalid_config_or_an_euler_run_leaves_the_table_alone() {
+        let mut base = Scenario::paper_case(2);
+        base.integrator.t_end = 0.5;
+        let mut signals = ExoTable::new(&base);
+        let mut bad = base.clone();
+        bad.integrator.dt = -1.0;
+        assert!(Simulation::with_signals(bad, SimOptions::default(), &mut signals).is_err());
+        assert!(signals.as_ref().is_some_and(|t| t.fits(&base)), "kept through a refused config");
+        let mut euler = base.clone();
+        euler.integrator.method = crate::sim::integrator::Method::Euler;
+        let mut sim = Simulation::with_signals(euler.clone(), SimOptions::default(), &mut signals).unwrap();
+        sim.run();
+        same_bits(&sim, &run(&euler, None), "euler");
+        assert!(sim.take_signals().is_none(), "Euler fills no table");
     }
 
     #[test]

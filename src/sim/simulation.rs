@@ -387,6 +387,34 @@ impl Simulation {
         opts: SimOptions,
         table: Option<std::sync::Arc<ExoTable>>,
     ) -> Result<Self, ConfigError> {
+        Self::build(scenario, opts, |s| ExoSource::new(s, table))
+    }
+
+    /// Like [`Simulation::with_options`], filling an [`ExoTable`] of the reference and
+    /// disturbance as the run goes so that the next run of the same signals need not compute
+    /// them again: the one in `signals` when it fits the scenario, else a new one. It leaves
+    /// `signals` only when the scenario is valid; [`Simulation::take_signals`] hands it back
+    /// (at any step: a table the next run has not got to yet is filled by that run). The
+    /// numbers are the same either way.
+    pub fn with_signals(
+        scenario: Scenario,
+        opts: SimOptions,
+        signals: &mut Option<ExoTable>,
+    ) -> Result<Self, ConfigError> {
+        Self::build(scenario, opts, |s| ExoSource::filling(s, signals.take()))
+    }
+
+    /// The table this simulation fills (see [`Simulation::with_signals`]), with every sample
+    /// its steps so far needed; from here on it computes its signals itself.
+    pub fn take_signals(&mut self) -> Option<ExoTable> {
+        self.exo.take_table()
+    }
+
+    fn build(
+        scenario: Scenario,
+        opts: SimOptions,
+        exo: impl FnOnce(&Scenario) -> ExoSource,
+    ) -> Result<Self, ConfigError> {
         // A metrics-only run allocates no recorder: its memory limit does not apply.
         let report = validate_with(&scenario, Checks { record: opts.record, warnings: true, combined: true });
         if let Some(e) = report.errors.into_iter().next() {
@@ -399,7 +427,7 @@ impl Simulation {
             .map(|l| build_loop(&scenario, l, n_steps, opts.record))
             .collect::<Result<_, _>>()
             .map_err(|_| no_room_for_recorder(&scenario, n_steps))?;
-        let exo = ExoSource::new(&scenario, table);
+        let exo = exo(&scenario);
         Ok(Self { scenario, loops, n_steps, warnings: report.warnings, exo })
     }
 

@@ -69,3 +69,49 @@ test('a loop run alone gives the same bits as in the whole scenario', () => {
   });
   all.free();
 });
+
+test('runs that share a SignalCache (as a page worker does across edits) give the constructor’s bits', () => {
+  const base = rov.preset('case1');
+  base.integrator.t_end = 6;
+  const signals = new rov.SignalCache();
+  assert.equal(signals.samples, 0);
+  const channels = (sim) => sim.loopIds().map((id) => sim.channelNames(id).map((c) => sim.channel(id, c)));
+  const same = (a, b, what) => {
+    assert.deepEqual(a.metrics(), b.metrics(), `${what}: metrics`);
+    channels(a).forEach((loop, j) => loop.forEach((ch, c) => assert.equal(firstDifference(ch, channels(b)[j][c]), -1, `${what}: loop ${j} channel ${c}`)));
+  };
+  // Edits that keep the signals (μ, a gain, the disturbance's scale) and one that does not
+  // (the reference's radius), each after a run cut short the way a newer edit cuts one.
+  const edits = [
+    (c) => c,
+    (c) => { c.plant.model_error = 0.3; return c; },
+    (c) => { c.loops[0].controller.k2 = [5, 5, 5]; c.disturbance.scale = 2.5; return c; },
+    (c) => { c.reference.radius = 3; return c; },
+  ];
+  for (const [k, edit] of edits.entries()) {
+    const config = edit(structuredClone(base));
+    const cut = rov.Simulation.withSignals(config, signals);
+    cut.step(700 + 300 * k);
+    cut.returnSignals(signals);
+    // A table of other signals is replaced; one of the same signals is read and kept whole.
+    const keeps = k === 1 || k === 2;
+    assert.equal(signals.samples, keeps ? 2 * 6000 + 1 : 2 * (700 + 300 * k) + 1, `edit ${k}: what the cut run leaves`);
+    const cached = rov.Simulation.withSignals(config, signals);
+    cached.run();
+    cut.run(); // goes on without the table
+    const fresh = new rov.Simulation(config);
+    fresh.run();
+    same(cached, fresh, `edit ${k}, with the table`);
+    same(cut, fresh, `edit ${k}, the cut run finished without it`);
+    cached.returnSignals(signals);
+    assert.equal(signals.samples, 2 * 6000 + 1, 'a finished run leaves the whole table');
+    assert.ok(signals.bytes >= signals.samples * 96);
+    for (const s of [cut, cached, fresh]) s.free();
+  }
+  // A config the core refuses leaves the table where it was.
+  const bad = structuredClone(base);
+  bad.integrator.dt = -1;
+  assert.throws(() => rov.Simulation.withSignals(bad, signals), /integrator\.dt/);
+  assert.equal(signals.samples, 2 * 6000 + 1);
+  signals.free();
+});

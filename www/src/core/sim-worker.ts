@@ -3,7 +3,7 @@
 // Between chunks it yields to its event loop, where a newer `run` or `cancel` bumps `latest`
 // and the run in flight stops at once. A pool of these runs one config (core/runner.ts).
 import {
-  Simulation, channelUnit, checkClaims, preset, presets, stabilityConditions, validate, version,
+  SignalCache, Simulation, channelUnit, checkClaims, preset, presets, stabilityConditions, validate, version,
 } from '../../pkg/rov_sim.js';
 import type { CfBsmcGains, ClaimsReport, Scenario } from '../../pkg/rov_sim.js';
 import { claimsKey, type FromWorker, type StabilityEntry, type ToWorker } from './protocol';
@@ -30,6 +30,9 @@ let busy = false; // a run is stepping
 let stepsPerChunk = 2000; // adapted to CHUNK_MS as runs go
 const claimsQueue: { case: 1 | 2; reading: 'literal' | 'active' }[] = [];
 const claimsCache = new Map<string, ClaimsReport>();
+// The reference and disturbance of the last run, kept for the next (the core's withSignals):
+// an edit of a gain, μ or the disturbance's scale then steps the loops only.
+let signals: SignalCache | null = null;
 
 // A macrotask yield that is not clamped like nested setTimeout(0) (4 ms each).
 const yieldChannel = new MessageChannel();
@@ -80,7 +83,8 @@ async function run(job: Job): Promise<void> {
   let sim: Simulation;
   try {
     if (job.loops.length === 0) throw new Error('no loops to run here');
-    sim = new Simulation({ ...config, loops: job.loops.map((i) => config.loops[i]) });
+    signals ??= new SignalCache();
+    sim = Simulation.withSignals({ ...config, loops: job.loops.map((i) => config.loops[i]) }, signals);
   } catch (e) {
     if (job.report) report(job);
     else if (job.loops.length > 0) post({ type: 'error', gen, message: message(e) });
@@ -133,6 +137,7 @@ async function run(job: Job): Promise<void> {
   } catch (e) {
     post({ type: 'error', gen, message: message(e) });
   } finally {
+    if (signals) sim.returnSignals(signals);
     sim.free();
   }
 }
