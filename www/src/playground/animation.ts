@@ -203,11 +203,15 @@ export class Animation {
     ctx.lineWidth = width;
     ctx.setLineDash(dash);
     ctx.beginPath();
-    let pen = false;
+    // Moves under half a pixel are skipped (10⁴ points per loop collapse to what can be seen);
+    // the last point, where the hull is, is always drawn.
+    let pen = false, lx = NaN, ly = NaN;
     for (let k = 0; k <= end; k++) {
       if (!Number.isFinite(x[k]) || !Number.isFinite(y[k])) { pen = false; continue; }
-      if (pen) ctx.lineTo(X(x[k]), Y(y[k])); else ctx.moveTo(X(x[k]), Y(y[k]));
-      pen = true;
+      const px = X(x[k]), py = Y(y[k]);
+      if (pen && Math.abs(px - lx) < 0.5 && Math.abs(py - ly) < 0.5 && k < end) continue;
+      if (pen) ctx.lineTo(px, py); else ctx.moveTo(px, py);
+      pen = true; lx = px; ly = py;
     }
     ctx.stroke();
     ctx.restore();

@@ -15,6 +15,8 @@ export class EditTools {
   private redoBtn = byId<HTMLButtonElement>('redo');
   private titleEl = byId('scenario-title');
   private notice = byId('edit-notice');
+  /** The notice the last commit asked for (null: none), until `refresh` shows it. */
+  private noticeNext: string | null | undefined = undefined;
 
   /** `apply`: put a snapshot into the form and run it. */
   constructor(private presets: Record<string, Scenario>, private state: () => AppState, private apply: (s: Snapshot, what: string) => void) {
@@ -39,18 +41,22 @@ export class EditTools {
     this.refresh();
   }
 
-  /** A committed edit: one undo step, and a notice when a preset replaced edits. */
-  commit(): void {
+  /**
+   * A committed edit: one undo step, and a notice when a preset replaced edits. `paint`: show
+   * the notice and the buttons now, else at the next `refresh` (see Playground.settle).
+   */
+  commit(paint = true): void {
     const before = this.history.peek().current;
     if (!this.history.commit(snapshot(this.state()))) return;
     const now = this.state();
+    this.noticeNext = null;
     if (now.preset !== before.preset || (JSON.stringify(now.config) === JSON.stringify(this.presets[now.preset]) && changes(this.presets[before.preset], before.config).length > 0)) {
       const lost = changes(this.presets[before.preset], before.config);
       if (lost.length > 0) {
-        this.showNotice(`${now.preset !== before.preset ? `Loaded ${PRESET_SHORT[now.preset] ?? now.preset}` : 'Reset to the preset'}: your ${lost.length} edit(s) to ${PRESET_SHORT[before.preset] ?? before.preset} (${lost.slice(0, 3).join(', ')}${lost.length > 3 ? ', …' : ''}) are one Undo away.`);
-      } else this.hideNotice();
-    } else this.hideNotice();
-    this.refresh();
+        this.noticeNext = `${now.preset !== before.preset ? `Loaded ${PRESET_SHORT[now.preset] ?? now.preset}` : 'Reset to the preset'}: your ${lost.length} edit(s) to ${PRESET_SHORT[before.preset] ?? before.preset} (${lost.slice(0, 3).join(', ')}${lost.length > 3 ? ', …' : ''}) are one Undo away.`;
+      }
+    }
+    if (paint) this.refresh();
   }
 
   undo(): void {
@@ -77,6 +83,11 @@ export class EditTools {
 
   /** Writes the title everywhere it shows and the buttons' state. */
   refresh(): void {
+    if (this.noticeNext !== undefined) {
+      if (this.noticeNext) this.showNotice(this.noticeNext);
+      else this.hideNotice();
+      this.noticeNext = undefined;
+    }
     const title = this.title();
     this.titleEl.textContent = title;
     this.titleEl.dataset.modified = String(title.includes('· modified'));
@@ -101,6 +112,7 @@ export class EditTools {
   }
 
   private hideNotice(): void {
+    this.noticeNext = undefined;
     this.notice.hidden = true;
     clear(this.notice);
   }

@@ -65,6 +65,14 @@ export class Playground {
   private quietMs = 0;
   /** The run in flight streams no samples before this long (ms): see requestRun. */
   private holdMs = 0;
+  /**
+   * What a held run's edit still has to show (the link, the page title, the labels, the undo
+   * buttons): it is shown with the run's result, in that frame. Rewriting the link and the
+   * title costs the browser process ~13 ms of CPU and the labels a frame (~11 ms), which on a
+   * 2-core machine are taken from the workers while they step.
+   */
+  private unsettled: { linkNow: boolean } | null = null;
+  private settleTimer = 0;
   private streamMs = LIVE_STREAM_MS;
   /** The report on the run in flight's config, shown with its result (see `validated`). */
   private heldReport: (FromWorker & { type: 'validated' }) | null = null;
@@ -196,6 +204,7 @@ export class Playground {
    */
   requestRun(force = false, linkNow = true, commit = false): void {
     clearTimeout(this.debounce);
+    this.settle();
     const { config, index } = this.runConfig();
     const json = JSON.stringify(config);
     if (!force && json === this.lastRunJson) {
@@ -215,7 +224,16 @@ export class Playground {
     // samples until then (a run that ends sooner arrives whole, with no frames in between).
     this.holdMs = linkNow && this.lastResult ? COMMIT_STREAM_MS : 0;
     const gen = this.runner.run(config, this.reportAsked, this.holdMs);
-    this.afterRunAsked(linkNow, commit);
+    if (this.holdMs > 0) {
+      // Held: the undo step now, what it shows (link, title, labels, "Running…") with the
+      // result, or when the hold is over.
+      if (commit) this.edits.commit(false);
+      this.unsettled = { linkNow };
+      this.settleTimer = window.setTimeout(() => {
+        this.settle();
+        if (this.live && this.runner.current === gen) this.setStatus('running', 'Running…');
+      }, this.holdMs);
+    } else this.afterRunAsked(linkNow, commit);
     this.statusEl.dataset.runGen = String(gen);
     delete this.statusEl.dataset.firstChunkMs;
     this.statusEl.dataset.askedAt = this.runAskedAt.toFixed(1);
@@ -236,7 +254,20 @@ export class Playground {
     this.progressAt = 0;
     if (this.holdMs === 0) this.showLive(!linkNow);
     this.progress.value = 0;
-    this.setStatus('running', 'Running…');
+    if (this.holdMs === 0) this.setStatus('running', 'Running…');
+  }
+
+  /**
+   * Does a held run's deferred bookkeeping (see `unsettled`) now: its result came, it failed,
+   * its hold is over, or another edit or an undo comes first.
+   */
+  settle(): void {
+    clearTimeout(this.settleTimer);
+    const u = this.unsettled;
+    this.unsettled = null;
+    if (!u) return;
+    this.host.changed(u.linkNow);
+    this.edits?.refresh();
   }
 
   private afterRunAsked(linkNow: boolean, commit: boolean): void {
@@ -318,6 +349,7 @@ export class Playground {
     const ids = this.runConfig().config.loops.map((l) => l.id);
     renderStability(byId('stability'), msg.stability.map((entry: StabilityEntry, k) => ({ id: ids[k] ?? `loop ${k + 1}`, entry })));
     if (msg.report.errors.length > 0) {
+      this.settle();
       this.setStatus('invalid', `The configuration has ${msg.report.errors.length} problem(s), marked beside the fields; the plots show the last valid run.`);
       this.editStarted = null;
       this.live = null;
@@ -352,6 +384,7 @@ export class Playground {
 
   result(msg: RunResult): void {
     const t0 = performance.now();
+    this.settle();
     this.showHeldReport();
     this.fromLink = false;
     this.lastResult = msg;
@@ -396,6 +429,7 @@ export class Playground {
   }
 
   failed(message: string): void {
+    this.settle();
     this.setStatus('error', `Error: ${message}`);
     this.editStarted = null;
   }

@@ -51,20 +51,36 @@ export function xySeries(run: PlotRun | null, ghost: boolean, refColor: string):
   return out;
 }
 
-/** Skips sub-pixel moves: 10⁴ points per loop collapse to what can be seen. */
-const xyPath: uPlot.Series.PathBuilder = (u, si) => {
-  const [xs, ys] = (u.data as unknown as [Float64Array, Float64Array][])[si];
-  const p = new Path2D();
+/**
+ * Canvas-pixel position of each value, as `u.valToPos(v, scale, true)` gives on these linear
+ * scales, without its per-call cost (10⁴ points per loop).
+ */
+function pixelMaps(u: uPlot): [(v: number) => number, (v: number) => number] {
+  const { left, top, width, height } = u.bbox;
+  const x0 = u.scales.x.min ?? 0, x1 = u.scales.x.max ?? 1, y0 = u.scales.y.min ?? 0, y1 = u.scales.y.max ?? 1;
+  const kx = width / (x1 - x0), ky = height / (y1 - y0);
+  return [(v) => left + (v - x0) * kx, (v) => top + height - (v - y0) * ky];
+}
+
+/** Appends the path through `x`, `y` to `p`, skipping sub-pixel moves (10⁴ points per loop
+ * collapse to what can be seen; the last point is always drawn). */
+function tracePath(p: Path2D | CanvasRenderingContext2D, u: uPlot, x: ArrayLike<number>, y: ArrayLike<number>, len: number): void {
+  const [X, Y] = pixelMaps(u);
   let pen = false;
   let lx = NaN, ly = NaN;
-  for (let i = 0; i < xs.length; i++) {
-    if (!Number.isFinite(xs[i]) || !Number.isFinite(ys[i])) { pen = false; continue; }
-    const px = u.valToPos(xs[i], 'x', true);
-    const py = u.valToPos(ys[i], 'y', true);
-    if (pen && Math.abs(px - lx) < 0.5 && Math.abs(py - ly) < 0.5 && i < xs.length - 1) continue;
+  for (let i = 0; i < len; i++) {
+    if (!Number.isFinite(x[i]) || !Number.isFinite(y[i])) { pen = false; continue; }
+    const px = X(x[i]), py = Y(y[i]);
+    if (pen && Math.abs(px - lx) < 0.5 && Math.abs(py - ly) < 0.5 && i < len - 1) continue;
     if (pen) p.lineTo(px, py); else p.moveTo(px, py);
     pen = true; lx = px; ly = py;
   }
+}
+
+const xyPath: uPlot.Series.PathBuilder = (u, si) => {
+  const [xs, ys] = (u.data as unknown as [Float64Array, Float64Array][])[si];
+  const p = new Path2D();
+  tracePath(p, u, xs, ys, xs.length);
   return { stroke: p, fill: null, clip: null };
 };
 
@@ -145,14 +161,7 @@ export class XYChart {
       ctx.lineWidth = s.width * dpr;
       ctx.setLineDash(s.dash.map((v) => v * dpr));
       ctx.beginPath();
-      let pen = false, lx = NaN, ly = NaN;
-      for (let i = 0; i < s.len; i++) {
-        if (!Number.isFinite(s.x[i]) || !Number.isFinite(s.y[i])) { pen = false; continue; }
-        const px = u.valToPos(s.x[i], 'x', true), py = u.valToPos(s.y[i], 'y', true);
-        if (pen && Math.abs(px - lx) < 0.5 && Math.abs(py - ly) < 0.5 && i < s.len - 1) continue;
-        if (pen) ctx.lineTo(px, py); else ctx.moveTo(px, py);
-        pen = true; lx = px; ly = py;
-      }
+      tracePath(ctx, u, s.x, s.y, s.len);
       ctx.stroke();
     }
     ctx.restore();
