@@ -289,26 +289,28 @@ impl WasmSimulation {
         Self::create(config, false)
     }
 
-    /// Like the constructor, reading the reference and disturbance from `signals` where an
-    /// earlier run left them for the same signals and time grid (any gains, μ or disturbance
-    /// scale), and filling in the rest as it steps; `returnSignals` hands them back for the
-    /// next run. The numbers are the same as the constructor's, bit for bit.
-    #[wasm_bindgen(js_name = withSignals)]
-    pub fn with_signals(
-        #[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue,
-        signals: &mut WasmSignalCache,
-    ) -> Result<WasmSimulation, Throw> {
+    /// Starts over with `config`, validated as by the constructor (and with the same
+    /// options): the loops of `config` at t = 0, every earlier channel gone. The reference and
+    /// disturbance (eqs 28–29) are read from what this simulation computed of them so far
+    /// where `config` has the same signals on the same time grid (any gains, μ or disturbance
+    /// scale), and computed as it steps otherwise: what a page worker does for each edit. The
+    /// numbers are the constructor's, bit for bit. A config that does not validate throws and
+    /// leaves the simulation as it was; a recorder that does not fit even once the old one is
+    /// freed throws and leaves it with no loops.
+    pub fn restart(&mut self, #[wasm_bindgen(unchecked_param_type = "Scenario")] config: JsValue) -> Result<(), Throw> {
         let scenario = scenario_from_js(&config).map_err(error)?;
-        Self::started(Simulation::with_signals(scenario, SimOptions { record: true }, &mut signals.table))
+        self.inner.restart(scenario).map_err(error)?;
+        self.elapsed_ms = 0.0;
+        Self::warn(&self.inner);
+        Ok(())
     }
 
-    /// Gives `signals` the table this run filled (every sample its steps so far needed); the
-    /// run goes on computing its own. Does nothing for a run made by the constructor.
-    #[wasm_bindgen(js_name = returnSignals)]
-    pub fn return_signals(&mut self, signals: &mut WasmSignalCache) {
-        if let Some(t) = self.inner.take_signals() {
-            signals.table = Some(t);
-        }
+    /// Time points of the reference and disturbance kept for the next `restart` (two per step
+    /// and t = 0, for the steps taken so far; 96 bytes each): 0 for a simulation made by the
+    /// constructor, before its first `restart`.
+    #[wasm_bindgen(getter, js_name = signalsKept)]
+    pub fn signals_kept(&self) -> f64 {
+        self.inner.signals_kept().0 as f64
     }
 
     fn create(config: JsValue, record: bool) -> Result<WasmSimulation, Throw> {
@@ -318,11 +320,15 @@ impl WasmSimulation {
 
     fn started(sim: Result<Simulation, ConfigError>) -> Result<WasmSimulation, Throw> {
         let inner = sim.map_err(error)?;
+        Self::warn(&inner);
+        Ok(Self { inner, elapsed_ms: 0.0 })
+    }
+
+    fn warn(inner: &Simulation) {
         for w in inner.warnings() {
             // A console.warn that throws must not stop the run.
             let _ = rov_warn(&format!("rov-sim: {w}"));
         }
-        Ok(Self { inner, elapsed_ms: 0.0 })
     }
 
     /// Advances every running loop by up to `n` steps (a whole number ≥ 0); returns the status.
@@ -441,35 +447,6 @@ impl WasmSimulation {
             let ids: Vec<&str> = self.inner.loops().iter().map(|l| l.id()).collect();
             error(format!("unknown loop {}; loops are {}", quoted(loop_id), ids.join(", ")))
         })
-    }
-}
-
-/// The reference and disturbance signals of a run on its time grid, kept between runs (see
-/// `Simulation.withSignals`): a worker holds one, so an edit that changes neither the signals
-/// nor the grid steps the loops only.
-#[wasm_bindgen(js_name = SignalCache)]
-#[derive(Default)]
-pub struct WasmSignalCache {
-    table: Option<crate::sim::exo::ExoTable>,
-}
-
-#[wasm_bindgen(js_class = SignalCache)]
-impl WasmSignalCache {
-    #[wasm_bindgen(constructor)]
-    pub fn new() -> WasmSignalCache {
-        Self::default()
-    }
-
-    /// Time points held (two per step, plus t = 0), 0 when empty.
-    #[wasm_bindgen(getter)]
-    pub fn samples(&self) -> f64 {
-        self.table.as_ref().map_or(0, |t| t.len()) as f64
-    }
-
-    /// Bytes of wasm memory the table takes.
-    #[wasm_bindgen(getter)]
-    pub fn bytes(&self) -> f64 {
-        self.table.as_ref().map_or(0, |t| t.bytes()) as f64
     }
 }
 

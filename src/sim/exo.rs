@@ -160,6 +160,18 @@ impl ExoSource {
         src
     }
 
+    pub fn own_table(&self) -> Option<&ExoTable> {
+        match &self.table {
+            Table::Own(t) => Some(t),
+            _ => None,
+        }
+    }
+
+    /// Goes back to filling `table` (a restart that failed hands it back).
+    pub fn keep_table(&mut self, table: ExoTable) {
+        self.table = Table::Own(Box::new(table));
+    }
+
     /// The table this source fills, if any, with the samples it has so far; the source then
     /// computes its signals itself (the same numbers).
     pub fn take_table(&mut self) -> Option<ExoTable> {
@@ -309,6 +321,37 @@ mod tests {
         sim.run();
         same_bits(&sim, &run(&euler, None), "euler");
         assert!(sim.take_signals().is_none(), "Euler fills no table");
+    }
+
+    #[test]
+    fn restart_reuses_the_signals_and_gives_a_new_simulation_s_bits() {
+        let mut base = Scenario::paper_case(1);
+        base.integrator.t_end = 1.0;
+        let mut sim = Simulation::new(base.clone()).unwrap();
+        sim.step(400);
+        assert_eq!(sim.signals_kept().0, 0, "a new simulation computes its signals");
+        let edits: [fn(&mut Scenario); 3] = [
+            |s| s.plant.model_error = 0.3,
+            |s| s.disturbance = Disturbance::paper(2.0),
+            |s| s.reference = Reference::Line(Line { start: [0.0, 0.0], velocity: [0.1, 0.0], heading_offset: 0.0 }),
+        ];
+        for (k, edit) in edits.iter().enumerate() {
+            let mut s = base.clone();
+            edit(&mut s);
+            sim.restart(s.clone()).unwrap();
+            assert_eq!(sim.steps_done(), 0);
+            sim.step(300 + 500 * k as u64);
+            sim.run();
+            same_bits(&sim, &run(&s, None), &format!("restart {k}"));
+            assert_eq!(sim.signals_kept().0, 2001, "restart {k}: the whole run's signals are kept");
+        }
+        // A refused config leaves the simulation as it was, table and all.
+        let before = format!("{:?}", sim.metrics());
+        let mut bad = base.clone();
+        bad.integrator.dt = -1.0;
+        assert_eq!(sim.restart(bad).unwrap_err().path, "integrator.dt");
+        assert_eq!(format!("{:?}", sim.metrics()), before);
+        assert_eq!(sim.signals_kept().0, 2001);
     }
 
     #[test]

@@ -19,7 +19,7 @@ use crate::sim::closed_loop::{self, ClosedLoop, Exo, StateVec};
 use crate::sim::exo::{ExoPair, ExoSource, ExoTable, CHUNK};
 use crate::sim::integrator::{euler, rk4, BlockRate, Method, Stage};
 use crate::sim::recorder::{Recorder, BASE_CHANNELS, ESTIMATE_CHANNELS};
-use crate::validate::{validate_with, Checks};
+use crate::validate::{validate_with, Checks, Report};
 use serde::{Deserialize, Serialize};
 use std::collections::TryReserveError;
 
@@ -367,6 +367,7 @@ pub struct Simulation {
     n_steps: u64,
     warnings: Vec<ConfigWarning>,
     exo: ExoSource,
+    opts: SimOptions,
 }
 
 impl Simulation {
@@ -387,7 +388,8 @@ impl Simulation {
         opts: SimOptions,
         table: Option<std::sync::Arc<ExoTable>>,
     ) -> Result<Self, ConfigError> {
-        Self::build(scenario, opts, |s| ExoSource::new(s, table))
+        let report = Self::check(&scenario, opts)?;
+        Self::build(scenario, opts, report, |s| ExoSource::new(s, table))
     }
 
     /// Like [`Simulation::with_options`], filling an [`ExoTable`] of the reference and
@@ -401,7 +403,8 @@ impl Simulation {
         opts: SimOptions,
         signals: &mut Option<ExoTable>,
     ) -> Result<Self, ConfigError> {
-        Self::build(scenario, opts, |s| ExoSource::filling(s, signals.take()))
+        let report = Self::check(&scenario, opts)?;
+        Self::build(scenario, opts, report, |s| ExoSource::filling(s, signals.take()))
     }
 
     /// The table this simulation fills (see [`Simulation::with_signals`]), with every sample
@@ -410,16 +413,54 @@ impl Simulation {
         self.exo.take_table()
     }
 
+    /// Time points and bytes of the signal table this simulation fills (0, 0 without one).
+    pub fn signals_kept(&self) -> (usize, usize) {
+        self.exo.own_table().map_or((0, 0), |t| (t.len(), t.bytes()))
+    }
+
+    /// Starts over with `scenario`, with the same options, reading the reference and
+    /// disturbance from what this simulation computed of them so far where they are the same
+    /// signals on the same grid (see [`Simulation::with_signals`]): what a page worker does for
+    /// each edit. A scenario that does not validate leaves the simulation as it was. The old
+    /// recorders are freed before the new ones are allocated, so a recorder that does not fit
+    /// even then leaves the simulation with no loops (and says so).
+    pub fn restart(&mut self, scenario: Scenario) -> Result<(), ConfigError> {
+        let opts = self.opts;
+        let report = Self::check(&scenario, opts)?;
+        let mut signals = self.take_signals();
+        self.loops.clear();
+        self.n_steps = 0;
+        match Self::build(scenario, opts, report, |s| ExoSource::filling(s, signals.take())) {
+            Ok(next) => {
+                *self = next;
+                Ok(())
+            }
+            Err(e) => {
+                if let Some(t) = signals {
+                    self.exo.keep_table(t);
+                }
+                Err(e)
+            }
+        }
+    }
+
+    /// Validates `scenario` for `opts` (a metrics-only run allocates no recorder: its memory
+    /// limit does not apply): the first error, or the report with its warnings.
+    fn check(scenario: &Scenario, opts: SimOptions) -> Result<Report, ConfigError> {
+        let mut report = validate_with(scenario, Checks { record: opts.record, warnings: true, combined: true });
+        if report.errors.is_empty() {
+            Ok(report)
+        } else {
+            Err(report.errors.swap_remove(0))
+        }
+    }
+
     fn build(
         scenario: Scenario,
         opts: SimOptions,
+        report: Report,
         exo: impl FnOnce(&Scenario) -> ExoSource,
     ) -> Result<Self, ConfigError> {
-        // A metrics-only run allocates no recorder: its memory limit does not apply.
-        let report = validate_with(&scenario, Checks { record: opts.record, warnings: true, combined: true });
-        if let Some(e) = report.errors.into_iter().next() {
-            return Err(e);
-        }
         let n_steps = scenario.integrator.steps() as u64;
         let loops = scenario
             .loops
@@ -428,7 +469,7 @@ impl Simulation {
             .collect::<Result<_, _>>()
             .map_err(|_| no_room_for_recorder(&scenario, n_steps))?;
         let exo = exo(&scenario);
-        Ok(Self { scenario, loops, n_steps, warnings: report.warnings, exo })
+        Ok(Self { scenario, loops, n_steps, warnings: report.warnings, exo, opts })
     }
 
     /// Advances every running loop by up to `n` steps.

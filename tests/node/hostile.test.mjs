@@ -253,3 +253,24 @@ test('2000 calls on a freed simulation throw cleanly', () => {
   for (let i = 0; i < 2000; i++) throwsClean(() => sim.run(), 'run() after free()');
   assertAlive('calls after free()');
 });
+
+test('restart with hostile configs, and on a freed simulation, throws cleanly, 2000 times', () => {
+  const sim = new rov.Simulation(short(0.05));
+  sim.run();
+  const bad = short(0.05);
+  bad.integrator.dt = Number.NaN;
+  const getter = short(0.05);
+  Object.defineProperty(getter, 'plant', { enumerable: true, get() { throw new Error('boom'); } });
+  for (let i = 0; i < 2000; i++) {
+    for (const c of [bad, getter, undefined, 5, 'case1', { loops: new Array(3).fill(null) }]) throwsClean(() => sim.restart(c), `restart(${String(c)})`);
+  }
+  assert.equal(sim.stepsDone, 50, 'a refused restart leaves the run as it was');
+  const freed = new rov.Simulation(short(0.05));
+  freed.free();
+  for (let i = 0; i < 2000; i++) throwsClean(() => freed.restart(short(0.05)), 'restart() after free()');
+  sim.restart(short(0.1));
+  sim.run();
+  assert.deepEqual(sim.metrics(), metricsOf(short(0.1)).map((m) => m), 'restarted after 12000 refusals: the same bits');
+  sim.free();
+  assertAlive('restart with bad arguments');
+});

@@ -70,48 +70,50 @@ test('a loop run alone gives the same bits as in the whole scenario', () => {
   all.free();
 });
 
-test('runs that share a SignalCache (as a page worker does across edits) give the constructor’s bits', () => {
+test('a simulation restarted for each edit (as a page worker does) gives new simulations’ bits', () => {
   const base = rov.preset('case1');
   base.integrator.t_end = 6;
-  const signals = new rov.SignalCache();
-  assert.equal(signals.samples, 0);
   const channels = (sim) => sim.loopIds().map((id) => sim.channelNames(id).map((c) => sim.channel(id, c)));
   const same = (a, b, what) => {
     assert.deepEqual(a.metrics(), b.metrics(), `${what}: metrics`);
-    channels(a).forEach((loop, j) => loop.forEach((ch, c) => assert.equal(firstDifference(ch, channels(b)[j][c]), -1, `${what}: loop ${j} channel ${c}`)));
+    const [ca, cb] = [channels(a), channels(b)];
+    assert.equal(ca.length, cb.length);
+    ca.forEach((loop, j) => loop.forEach((ch, c) => assert.equal(firstDifference(ch, cb[j][c]), -1, `${what}: loop ${j} channel ${c}`)));
   };
-  // Edits that keep the signals (μ, a gain, the disturbance's scale) and one that does not
-  // (the reference's radius), each after a run cut short the way a newer edit cuts one.
+  const sim = new rov.Simulation(base);
+  sim.step(500);
+  assert.equal(sim.signalsKept, 0, 'a new simulation keeps no signals');
+  // Edits that keep the signals (μ, a gain, the disturbance's scale, one loop fewer) and one
+  // that does not (the reference's radius); each run cut short first, as a newer edit cuts one.
   const edits = [
-    (c) => c,
     (c) => { c.plant.model_error = 0.3; return c; },
     (c) => { c.loops[0].controller.k2 = [5, 5, 5]; c.disturbance.scale = 2.5; return c; },
+    (c) => { c.loops = c.loops.slice(1); return c; },
     (c) => { c.reference.radius = 3; return c; },
   ];
   for (const [k, edit] of edits.entries()) {
     const config = edit(structuredClone(base));
-    const cut = rov.Simulation.withSignals(config, signals);
-    cut.step(700 + 300 * k);
-    cut.returnSignals(signals);
-    // A table of other signals is replaced; one of the same signals is read and kept whole.
-    const keeps = k === 1 || k === 2;
-    assert.equal(signals.samples, keeps ? 2 * 6000 + 1 : 2 * (700 + 300 * k) + 1, `edit ${k}: what the cut run leaves`);
-    const cached = rov.Simulation.withSignals(config, signals);
-    cached.run();
-    cut.run(); // goes on without the table
+    sim.restart(config);
+    assert.equal(sim.stepsDone, 0, `edit ${k}: starts at t = 0`);
+    assert.equal(sim.elapsedMs, 0);
+    sim.step(700 + 300 * k);
+    const kept = sim.signalsKept;
+    // The signals are computed as far as the run got, or kept whole from the run before.
+    assert.equal(kept, k === 0 || k === 3 ? 2 * (700 + 300 * k) + 1 : 2 * 6000 + 1, `edit ${k}: signals kept`);
+    sim.restart(config); // the same edit again: the cut run's signals are read, then extended
+    sim.run();
     const fresh = new rov.Simulation(config);
     fresh.run();
-    same(cached, fresh, `edit ${k}, with the table`);
-    same(cut, fresh, `edit ${k}, the cut run finished without it`);
-    cached.returnSignals(signals);
-    assert.equal(signals.samples, 2 * 6000 + 1, 'a finished run leaves the whole table');
-    assert.ok(signals.bytes >= signals.samples * 96);
-    for (const s of [cut, cached, fresh]) s.free();
+    same(sim, fresh, `edit ${k}`);
+    assert.equal(sim.signalsKept, 2 * 6000 + 1, 'a finished run keeps the whole table');
+    fresh.free();
   }
-  // A config the core refuses leaves the table where it was.
+  // A config the core refuses throws and leaves the simulation (and its signals) as it was.
+  const before = sim.metrics();
   const bad = structuredClone(base);
   bad.integrator.dt = -1;
-  assert.throws(() => rov.Simulation.withSignals(bad, signals), /integrator\.dt/);
-  assert.equal(signals.samples, 2 * 6000 + 1);
-  signals.free();
+  assert.throws(() => sim.restart(bad), /integrator\.dt/);
+  assert.deepEqual(sim.metrics(), before);
+  assert.equal(sim.signalsKept, 2 * 6000 + 1);
+  sim.free();
 });

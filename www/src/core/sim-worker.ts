@@ -3,7 +3,7 @@
 // Between chunks it yields to its event loop, where a newer `run` or `cancel` bumps `latest`
 // and the run in flight stops at once. A pool of these runs one config (core/runner.ts).
 import {
-  SignalCache, Simulation, channelUnit, checkClaims, preset, presets, stabilityConditions, validate, version,
+  Simulation, channelUnit, checkClaims, preset, presets, stabilityConditions, validate, version,
 } from '../../pkg/rov_sim.js';
 import type { CfBsmcGains, ClaimsReport, Scenario } from '../../pkg/rov_sim.js';
 import { claimsKey, type FromWorker, type StabilityEntry, type ToWorker } from './protocol';
@@ -30,9 +30,10 @@ let busy = false; // a run is stepping
 let stepsPerChunk = 2000; // adapted to CHUNK_MS as runs go
 const claimsQueue: { case: 1 | 2; reading: 'literal' | 'active' }[] = [];
 const claimsCache = new Map<string, ClaimsReport>();
-// The reference and disturbance of the last run, kept for the next (the core's withSignals):
-// an edit of a gain, μ or the disturbance's scale then steps the loops only.
-let signals: SignalCache | null = null;
+// One simulation, restarted for each run: it keeps the reference and disturbance of its last
+// run for the next (the core's `restart`), so an edit of a gain, μ or the disturbance's scale
+// steps the loops only.
+let sim: Simulation | null = null;
 
 // A macrotask yield that is not clamped like nested setTimeout(0) (4 ms each).
 const yieldChannel = new MessageChannel();
@@ -78,34 +79,36 @@ function report(job: { gen: number; config: Scenario }): void {
 async function run(job: Job): Promise<void> {
   const { gen, config } = job;
   const started = performance.now();
-  // `new Simulation` validates what this worker runs; the whole config's report (which only
-  // the page's messages need) comes after the stepping, so it delays no samples.
-  let sim: Simulation;
+  // `restart` (or, the first time, `new Simulation`) validates what this worker runs; the whole
+  // config's report (which only the page's messages need) comes from the service worker.
+  let s: Simulation;
   try {
     if (job.loops.length === 0) throw new Error('no loops to run here');
-    signals ??= new SignalCache();
-    sim = Simulation.withSignals({ ...config, loops: job.loops.map((i) => config.loops[i]) }, signals);
+    const mine = { ...config, loops: job.loops.map((i) => config.loops[i]) };
+    if (sim) sim.restart(mine);
+    else sim = new Simulation(mine);
+    s = sim;
   } catch (e) {
     if (job.report) report(job);
     else if (job.loops.length > 0) post({ type: 'error', gen, message: message(e) });
     return;
   }
   try {
-    const ids = sim.loopIds();
+    const ids = s.loopIds();
     const sent = ids.map(() => 0);
-    const scenario = sim.scenario();
+    const scenario = s.scenario();
     const every = Math.max(1, scenario.recorder?.every ?? 1);
-    const n = sim.totalSteps;
+    const n = s.totalSteps;
     const total = Math.floor(n / every) + 1 + (n % every !== 0 ? 1 : 0);
-    const names = ids.map((id) => sim.channelNames(id));
+    const names = ids.map((id) => s.channelNames(id));
     const stream = (): void => {
       ids.forEach((id, k) => {
-        const len = sim.recordedLength(id);
+        const len = s.recordedLength(id);
         if (len === sent[k]) return;
-        const data = sim.channelsSince(id, sent[k]);
+        const data = s.channelsSince(id, sent[k]);
         const first = sent[k] === 0;
         post({
-          type: 'chunk', gen, index: job.loops[k], id, total, start: sent[k], count: len - sent[k], data, t: sim.time,
+          type: 'chunk', gen, index: job.loops[k], id, total, start: sent[k], count: len - sent[k], data, t: s.time,
           ...(first ? { names: names[k], units: names[k].map((c) => channelUnit(c)) } : {}),
         }, [data.buffer]);
         sent[k] = len;
@@ -114,7 +117,7 @@ async function run(job: Job): Promise<void> {
     let steps = FIRST_STEPS;
     for (;;) {
       const t0 = performance.now();
-      const state = sim.step(steps).state;
+      const state = s.step(steps).state;
       const ms = performance.now() - t0;
       if (state !== 'running' || t0 + ms - started >= job.holdMs) stream();
       if (state !== 'running') break;
@@ -131,14 +134,11 @@ async function run(job: Job): Promise<void> {
     }
     if (job.report) report(job);
     post({
-      type: 'done', gen, loops: job.loops, metrics: sim.metrics(), status: sim.loopStatus(), scenario,
-      elapsedMs: sim.elapsedMs, wallMs: performance.now() - started,
+      type: 'done', gen, loops: job.loops, metrics: s.metrics(), status: s.loopStatus(), scenario,
+      elapsedMs: s.elapsedMs, wallMs: performance.now() - started,
     });
   } catch (e) {
     post({ type: 'error', gen, message: message(e) });
-  } finally {
-    if (signals) sim.returnSignals(signals);
-    sim.free();
   }
 }
 
