@@ -12,8 +12,9 @@
 //! `(k + 0.5)·dt`, never accumulated.
 //!
 //! A table can also be filled by the run that uses it, chunk by chunk, and handed to the
-//! next run ([`Simulation::with_signals`](super::simulation::Simulation::with_signals)): the
-//! playground's workers keep one across edits, so an edit that leaves the reference, the
+//! next run ([`Simulation::with_signals`](super::simulation::Simulation::with_signals),
+//! [`Simulation::restart`](super::simulation::Simulation::restart)): the playground's
+//! workers restart one simulation per edit, so an edit that leaves the reference, the
 //! disturbance's shape and the grid alone (a gain, μ, the scale `a`) steps the loops only.
 
 use crate::config::Scenario;
@@ -130,6 +131,8 @@ enum Table {
     None,
     Shared(std::sync::Arc<ExoTable>),
     Own(Box<ExoTable>),
+    /// Held for the next run, unused: this run's steps have no mid-step samples (not RK4).
+    Parked(Box<ExoTable>),
 }
 
 /// Steps per chunk: 256 pairs are 48 KiB, within a core's L2 cache.
@@ -148,35 +151,35 @@ impl ExoSource {
     }
 
     /// Takes its signals from `table`, filling it as the run goes: `table` when it fits `s`,
-    /// else a new one (none for a run too long for a table, or not RK4, whose steps have no
-    /// mid-step samples to share).
+    /// else a new one (none for a run too long for a table). A run that is not RK4, whose steps
+    /// have no mid-step samples to share, computes its own and keeps `table` for the next.
     pub fn filling(s: &Scenario, table: Option<ExoTable>) -> Self {
         let mut src = Self::new(s, None);
-        if src.mid {
-            if let Some(t) = table.filter(|t| t.fits(s)).or_else(|| ExoTable::empty(s)) {
-                src.table = Table::Own(Box::new(t));
-            }
+        if !src.mid {
+            src.table = table.map_or(Table::None, |t| Table::Parked(Box::new(t)));
+        } else if let Some(t) = table.filter(|t| t.fits(s)).or_else(|| ExoTable::empty(s)) {
+            src.table = Table::Own(Box::new(t));
         }
         src
     }
 
     pub fn own_table(&self) -> Option<&ExoTable> {
         match &self.table {
-            Table::Own(t) => Some(t),
+            Table::Own(t) | Table::Parked(t) => Some(t),
             _ => None,
         }
     }
 
-    /// Goes back to filling `table` (a restart that failed hands it back).
+    /// Holds `table` for the next run, unused (a restart that failed hands it back).
     pub fn keep_table(&mut self, table: ExoTable) {
-        self.table = Table::Own(Box::new(table));
+        self.table = Table::Parked(Box::new(table));
     }
 
     /// The table this source fills, if any, with the samples it has so far; the source then
     /// computes its signals itself (the same numbers).
     pub fn take_table(&mut self) -> Option<ExoTable> {
         match std::mem::replace(&mut self.table, Table::None) {
-            Table::Own(t) => Some(*t),
+            Table::Own(t) | Table::Parked(t) => Some(*t),
             other => {
                 self.table = other;
                 None
@@ -196,7 +199,7 @@ impl ExoSource {
             tab.fill_to(2 * (k + n) as usize + 1);
         }
         let table = match &self.table {
-            Table::None => None,
+            Table::None | Table::Parked(_) => None,
             Table::Shared(t) => Some(&**t),
             Table::Own(t) => Some(&**t),
         };
@@ -320,7 +323,8 @@ mod tests {
         let mut sim = Simulation::with_signals(euler.clone(), SimOptions::default(), &mut signals).unwrap();
         sim.run();
         same_bits(&sim, &run(&euler, None), "euler");
-        assert!(sim.take_signals().is_none(), "Euler fills no table");
+        let kept = sim.take_signals().expect("an Euler run hands the table back");
+        assert!(kept.fits(&base) && kept.len() == 1001, "untouched: Euler has no mid-step samples to share");
     }
 
     #[test]
