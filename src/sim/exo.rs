@@ -2,7 +2,7 @@
 //! `τ_do` (eq 29) — on a run's time grid, computed once per time point for every loop.
 //!
 //! They depend on time only, so the loops of a scenario never need them evaluated more than
-//! once per point: a [`Simulation`](super::simulation::Simulation) fills [`ExoChunk`]s of the
+//! once per point: a [`Simulation`](super::simulation::Simulation) fills chunks of [`ExoPair`]s: the
 //! next steps' mid-step (`t_k + dt/2`, RK4's two middle stages) and end-of-step (`t_{k+1}`)
 //! values and hands them to each loop. Sweeps go further: grid points that share the
 //! reference, the disturbance's shape and the time grid share one [`ExoTable`] of the whole
@@ -67,7 +67,7 @@ impl ExoTable {
     }
 
     /// A table for `s` holding no samples yet: runs fill it as they go
-    /// ([`ExoSource::chunk`]). `None` when the run is longer than [`MAX_TABLE_SAMPLES`].
+    /// (chunk by chunk). `None` when the run is longer than [`MAX_TABLE_SAMPLES`].
     pub fn empty(s: &Scenario) -> Option<Self> {
         let key = Key::of(s);
         let len = 2 * key.n_steps as usize + 1;
