@@ -310,16 +310,12 @@ impl WasmSimulation {
     /// constructor, before its first `restart`.
     #[wasm_bindgen(getter, js_name = signalsKept)]
     pub fn signals_kept(&self) -> f64 {
-        self.inner.signals_kept().0 as f64
+        self.inner.signals_kept() as f64
     }
 
     fn create(config: JsValue, record: bool) -> Result<WasmSimulation, Throw> {
         let scenario = scenario_from_js(&config).map_err(error)?;
-        Self::started(Simulation::with_options(scenario, SimOptions { record }))
-    }
-
-    fn started(sim: Result<Simulation, ConfigError>) -> Result<WasmSimulation, Throw> {
-        let inner = sim.map_err(error)?;
+        let inner = Simulation::with_options(scenario, SimOptions { record }).map_err(error)?;
         Self::warn(&inner);
         Ok(Self { inner, elapsed_ms: 0.0 })
     }

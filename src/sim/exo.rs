@@ -100,11 +100,6 @@ impl ExoTable {
         self.reference.is_empty()
     }
 
-    /// Bytes of memory the samples take (allocated, whether filled or not).
-    pub fn bytes(&self) -> usize {
-        self.reference.capacity() * std::mem::size_of::<RefSample>() + self.tau_base.capacity() * 24
-    }
-
     /// Whether `s` has this table's reference, disturbance shape (any scale) and grid.
     pub fn fits(&self, s: &Scenario) -> bool {
         self.key == Key::of(s)
@@ -333,7 +328,7 @@ mod tests {
         base.integrator.t_end = 1.0;
         let mut sim = Simulation::new(base.clone()).unwrap();
         sim.step(400);
-        assert_eq!(sim.signals_kept().0, 0, "a new simulation computes its signals");
+        assert_eq!(sim.signals_kept(), 0, "a new simulation computes its signals");
         let edits: [fn(&mut Scenario); 3] = [
             |s| s.plant.model_error = 0.3,
             |s| s.disturbance = Disturbance::paper(2.0),
@@ -347,7 +342,7 @@ mod tests {
             sim.step(300 + 500 * k as u64);
             sim.run();
             same_bits(&sim, &run(&s, None), &format!("restart {k}"));
-            assert_eq!(sim.signals_kept().0, 2001, "restart {k}: the whole run's signals are kept");
+            assert_eq!(sim.signals_kept(), 2001, "restart {k}: the whole run's signals are kept");
         }
         // A refused config leaves the simulation as it was, table and all.
         let before = format!("{:?}", sim.metrics());
@@ -355,7 +350,7 @@ mod tests {
         bad.integrator.dt = -1.0;
         assert_eq!(sim.restart(bad).unwrap_err().path, "integrator.dt");
         assert_eq!(format!("{:?}", sim.metrics()), before);
-        assert_eq!(sim.signals_kept().0, 2001);
+        assert_eq!(sim.signals_kept(), 2001);
     }
 
     #[test]

@@ -413,9 +413,9 @@ impl Simulation {
         self.exo.take_table()
     }
 
-    /// Time points and bytes of the signal table this simulation fills (0, 0 without one).
-    pub fn signals_kept(&self) -> (usize, usize) {
-        self.exo.own_table().map_or((0, 0), |t| (t.len(), t.bytes()))
+    /// Time points of the signal table this simulation keeps for the next run (0 without one).
+    pub fn signals_kept(&self) -> usize {
+        self.exo.own_table().map_or(0, ExoTable::len)
     }
 
     /// Starts over with `scenario`, with the same options, reading the reference and

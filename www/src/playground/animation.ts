@@ -1,6 +1,7 @@
 // Top view of the vehicles along their paths: hull outline and heading for each loop, the
 // reference vehicle dashed. Play/pause and a time scrubber; the scrubber also moves the plot
 // cursors (through onTime).
+import { tracePath } from './plots/decimate';
 import type { PlotLoop } from './plots/plots';
 import { h } from '../shared/dom';
 import { REF_DASH, fmt, theme } from '../shared/format';
@@ -203,16 +204,8 @@ export class Animation {
     ctx.lineWidth = width;
     ctx.setLineDash(dash);
     ctx.beginPath();
-    // Moves under half a pixel are skipped (10⁴ points per loop collapse to what can be seen);
-    // the last point, where the hull is, is always drawn.
-    let pen = false, lx = NaN, ly = NaN;
-    for (let k = 0; k <= end; k++) {
-      if (!Number.isFinite(x[k]) || !Number.isFinite(y[k])) { pen = false; continue; }
-      const px = X(x[k]), py = Y(y[k]);
-      if (pen && Math.abs(px - lx) < 0.5 && Math.abs(py - ly) < 0.5 && k < end) continue;
-      if (pen) ctx.lineTo(px, py); else ctx.moveTo(px, py);
-      pen = true; lx = px; ly = py;
-    }
+    // The last point, where the hull is, is always drawn.
+    tracePath(ctx, x, y, end + 1, X, Y);
     ctx.stroke();
     ctx.restore();
   }

@@ -167,3 +167,23 @@ export function extent(vs: ArrayLike<number | null>, into: [number, number] | nu
   }
   return r;
 }
+
+/**
+ * Appends the path through the points (`x[i]`, `y[i]`), `i < len`, mapped to pixels by `X` and
+ * `Y`, to `p`, skipping moves under half a pixel: an x–y path of 10⁴ points per loop collapses
+ * to what can be seen. The last point is always drawn; a non-finite point lifts the pen.
+ */
+export function tracePath(
+  p: Path2D | CanvasRenderingContext2D, x: ArrayLike<number>, y: ArrayLike<number>, len: number,
+  X: (v: number) => number, Y: (v: number) => number,
+): void {
+  let pen = false;
+  let lx = NaN, ly = NaN;
+  for (let i = 0; i < len; i++) {
+    if (!Number.isFinite(x[i]) || !Number.isFinite(y[i])) { pen = false; continue; }
+    const px = X(x[i]), py = Y(y[i]);
+    if (pen && Math.abs(px - lx) < 0.5 && Math.abs(py - ly) < 0.5 && i < len - 1) continue;
+    if (pen) p.lineTo(px, py); else p.moveTo(px, py);
+    pen = true; lx = px; ly = py;
+  }
+}

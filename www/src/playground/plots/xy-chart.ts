@@ -5,7 +5,7 @@
 import uPlot from 'uplot';
 import { theme } from '../../shared/format';
 import { MARKERS, axisSize } from './axes';
-import { lowerBound } from './decimate';
+import { lowerBound, tracePath } from './decimate';
 import { col, type PlotRun } from './specs';
 
 export interface XYSeries {
@@ -62,25 +62,10 @@ function pixelMaps(u: uPlot): [(v: number) => number, (v: number) => number] {
   return [(v) => left + (v - x0) * kx, (v) => top + height - (v - y0) * ky];
 }
 
-/** Appends the path through `x`, `y` to `p`, skipping sub-pixel moves (10⁴ points per loop
- * collapse to what can be seen; the last point is always drawn). */
-function tracePath(p: Path2D | CanvasRenderingContext2D, u: uPlot, x: ArrayLike<number>, y: ArrayLike<number>, len: number): void {
-  const [X, Y] = pixelMaps(u);
-  let pen = false;
-  let lx = NaN, ly = NaN;
-  for (let i = 0; i < len; i++) {
-    if (!Number.isFinite(x[i]) || !Number.isFinite(y[i])) { pen = false; continue; }
-    const px = X(x[i]), py = Y(y[i]);
-    if (pen && Math.abs(px - lx) < 0.5 && Math.abs(py - ly) < 0.5 && i < len - 1) continue;
-    if (pen) p.lineTo(px, py); else p.moveTo(px, py);
-    pen = true; lx = px; ly = py;
-  }
-}
-
 const xyPath: uPlot.Series.PathBuilder = (u, si) => {
   const [xs, ys] = (u.data as unknown as [Float64Array, Float64Array][])[si];
   const p = new Path2D();
-  tracePath(p, u, xs, ys, xs.length);
+  tracePath(p, xs, ys, xs.length, ...pixelMaps(u));
   return { stroke: p, fill: null, clip: null };
 };
 
@@ -161,7 +146,7 @@ export class XYChart {
       ctx.lineWidth = s.width * dpr;
       ctx.setLineDash(s.dash.map((v) => v * dpr));
       ctx.beginPath();
-      tracePath(ctx, u, s.x, s.y, s.len);
+      tracePath(ctx, s.x, s.y, s.len, ...pixelMaps(u));
       ctx.stroke();
     }
     ctx.restore();
