@@ -29,8 +29,10 @@
 
 #[rustfmt::skip]
 mod tables;
+mod lanes;
 mod trig;
 
+pub use lanes::{exp_x2, ln_x2, Lane};
 pub use trig::{cos, sin, sincos};
 
 use tables::{EXP_HI, EXP_TAIL, LOG_C_HI, LOG_C_LO, LOG_INVC};
@@ -49,25 +51,47 @@ const SHIFT: f64 = 6_755_399_441_055_744.0;
 const LN2_HI: f64 = 0.6931471803691238;
 const LN2_LO: f64 = 1.9082149292705877e-10;
 
+/// `x` reduced for the table: `(shifted, r)` with `n = round(128 x / ln 2)` in the low
+/// mantissa bits of `shifted` (see [`exp_table`]) and `x = n ln2/128 + r`, `|r| ≤ ln2/256`.
+/// Generic over [`Lane`] so that the scalar and the two-lane paths share every operation.
+#[inline(always)]
+fn exp_reduce<T: Lane>(x: T) -> (T, T) {
+    let z = T::splat(INV_LN2_N) * x;
+    // n = round(z): the low mantissa bits of z + SHIFT hold it (two's complement), which
+    // spares a float-to-integer conversion on the critical path.
+    let shifted = z + T::splat(SHIFT);
+    let kd = shifted - T::splat(SHIFT);
+    // x − kd·ln2/128: the first difference is exact (kd·LN2_HI_N is exact and close to x).
+    let r = (x - kd * T::splat(LN2_HI_N)) - kd * T::splat(LN2_LO_N);
+    (shifted, r)
+}
+
+/// `(2^(k + i/128), tail_i)` for the `n = 128 k + i` that [`exp_reduce`] left in `shifted`.
+#[inline(always)]
+fn exp_table(shifted: f64) -> (f64, f64) {
+    let n = shifted.to_bits().wrapping_sub(SHIFT.to_bits()) as i64;
+    let i = (n & 127) as usize;
+    let k = n >> 7;
+    (f64::from_bits(EXP_HI[i].to_bits().wrapping_add((k as u64) << 52)), EXP_TAIL[i])
+}
+
+/// `tmp` with `e^x = scale · (1 + tmp)`: the table's tail plus `e^r − 1`.
+#[inline(always)]
+fn exp_tmp<T: Lane>(tail: T, r: T) -> T {
+    let r2 = r * r;
+    // The small terms first, so that r enters with a single rounding.
+    tail + r
+        + (r2 * (T::splat(0.5) + r * T::splat(1.0 / 6.0))
+            + r2 * r2 * (T::splat(1.0 / 24.0) + r * T::splat(1.0 / 120.0)))
+}
+
 /// `(scale, tmp)` with `e^x = scale · (1 + tmp)`, `scale = 2^(k + i/128)` (a normal double)
 /// and `|tmp| < 0.0028`; for `|x| < 708`.
 #[inline(always)]
 fn exp_parts(x: f64) -> (f64, f64) {
-    let z = INV_LN2_N * x;
-    // n = round(z): the low mantissa bits of z + SHIFT hold it (two's complement), which
-    // spares a float-to-integer conversion on the critical path.
-    let shifted = z + SHIFT;
-    let kd = shifted - SHIFT;
-    let n = shifted.to_bits().wrapping_sub(SHIFT.to_bits()) as i64;
-    // x − kd·ln2/128: the first difference is exact (kd·LN2_HI_N is exact and close to x).
-    let r = (x - kd * LN2_HI_N) - kd * LN2_LO_N;
-    let i = (n & 127) as usize;
-    let k = n >> 7;
-    let scale = f64::from_bits(EXP_HI[i].to_bits().wrapping_add((k as u64) << 52));
-    let r2 = r * r;
-    // The small terms first, so that r enters with a single rounding.
-    let tmp = EXP_TAIL[i] + r + (r2 * (0.5 + r * (1.0 / 6.0)) + r2 * r2 * (1.0 / 24.0 + r * (1.0 / 120.0)));
-    (scale, tmp)
+    let (shifted, r) = exp_reduce(x);
+    let (scale, tail) = exp_table(shifted);
+    (scale, exp_tmp(tail, r))
 }
 
 /// `e^x`, ≤ 0.52 ulp (see the module notes); `libm::exp` outside `|x| < 708`.
@@ -93,52 +117,70 @@ fn expm1_fast(x: f64) -> f64 {
 
 /// `ln(1 + r) − r` for `|r| < 2^-7`: the Taylor series to `r⁹` (remainder `< |r|^10/10`).
 #[inline(always)]
-fn log1p_tail(r: f64) -> f64 {
+fn log1p_tail<T: Lane>(r: T) -> T {
     let r2 = r * r;
-    let odd = 1.0 / 3.0 + r2 * (1.0 / 5.0 + r2 * (1.0 / 7.0 + r2 * (1.0 / 9.0)));
-    let even = -0.5 + r2 * (-0.25 + r2 * (-1.0 / 6.0 + r2 * (-1.0 / 8.0)));
+    let odd = T::splat(1.0 / 3.0) + r2 * (T::splat(1.0 / 5.0) + r2 * (T::splat(1.0 / 7.0) + r2 * T::splat(1.0 / 9.0)));
+    let even = T::splat(-0.5) + r2 * (T::splat(-0.25) + r2 * (T::splat(-1.0 / 6.0) + r2 * T::splat(-1.0 / 8.0)));
     r2 * (even + r * odd)
+}
+
+/// Whether [`ln`] takes its table path: `x` positive, normal, finite and not within `2^-7`
+/// of 1.
+#[inline(always)]
+fn ln_in_table(x: f64) -> bool {
+    // Positive normal finite: the bits lie in [MIN_POSITIVE, +inf).
+    x.to_bits().wrapping_sub(0x0010_0000_0000_0000) < 0x7FF0_0000_0000_0000 - 0x0010_0000_0000_0000
+        && (x - 1.0).abs() >= 0.0078125
+}
+
+/// The table inputs for `x = 2^k z`, `z ∈ [0x1.6p-1, 0x1.6p0)`: `(i, k, z, z_hi)`, piece `i`
+/// from the top 7 bits of `bits(z) − OFF`, `z_hi` the top 43 bits of `z`.
+#[inline(always)]
+fn ln_split(x: f64) -> (usize, f64, f64, f64) {
+    const OFF: u64 = 0x3FE6_0000_0000_0000;
+    let ix = x.to_bits();
+    let tmp = ix.wrapping_sub(OFF);
+    let i = ((tmp >> 45) & 127) as usize;
+    let k = (tmp as i64) >> 52;
+    let iz = ix.wrapping_sub(tmp & (0xFFF << 52));
+    (i, k as f64, f64::from_bits(iz), f64::from_bits(iz & !0x3FF))
+}
+
+/// `k ln2 + ln c_i + ln(z/c_i)` from [`ln_split`]'s pieces and the table row `i`.
+#[inline(always)]
+fn ln_combine<T: Lane>(kd: T, z: T, z_hi: T, invc: T, c_hi: T, c_lo: T) -> T {
+    // z_hi·invc (≤ 53 bits) and z_hi·invc − 1 (close to 1, Sterbenz) are exact, so
+    // r = a + b is known to ~2^-100.
+    let a = z_hi * invc - T::splat(1.0);
+    let b = (z - z_hi) * invc;
+    // s + e1 = k·LN2_HI + LOG_C_HI exactly (Fast2Sum: |k ln2| ≥ 0.69 > |ln c| or k = 0).
+    let t1 = kd * T::splat(LN2_HI);
+    let s = t1 + c_hi;
+    let e1 = (t1 - s) + c_hi;
+    // hi + e2 = s + a exactly (TwoSum: no order between |s| and |a|).
+    let hi = s + a;
+    let bb = hi - s;
+    let e2 = (s - (hi - bb)) + (a - bb);
+    let lo = e1 + e2 + kd * T::splat(LN2_LO) + c_lo + b + log1p_tail(a + b);
+    hi + lo
 }
 
 /// Natural logarithm, ≤ 0.52 ulp (see the module notes); `libm::log` for zero, negative,
 /// subnormal, infinite and NaN arguments.
 #[inline]
 pub fn ln(x: f64) -> f64 {
-    let ix = x.to_bits();
+    if ln_in_table(x) {
+        let (i, kd, z, z_hi) = ln_split(x);
+        return ln_combine(kd, z, z_hi, LOG_INVC[i], LOG_C_HI[i], LOG_C_LO[i]);
+    }
     // Positive normal finite: the bits lie in [MIN_POSITIVE, +inf).
-    if ix.wrapping_sub(0x0010_0000_0000_0000) >= 0x7FF0_0000_0000_0000 - 0x0010_0000_0000_0000 {
+    if x.to_bits().wrapping_sub(0x0010_0000_0000_0000) >= 0x7FF0_0000_0000_0000 - 0x0010_0000_0000_0000 {
         return libm::log(x);
     }
+    // Within 2^-7 of 1: the difference is exact (x ∈ [1/2, 2]) and the result is
+    // d + (small) with one rounding.
     let d = x - 1.0;
-    if d.abs() < 0.0078125 {
-        // Exact difference (x ∈ [1/2, 2]); the result is d + (small) with one rounding.
-        return d + log1p_tail(d);
-    }
-    // x = 2^k z, z ∈ [0x1.6p-1, 0x1.6p0); piece i from the top 7 bits of bits(z) − OFF.
-    const OFF: u64 = 0x3FE6_0000_0000_0000;
-    let tmp = ix.wrapping_sub(OFF);
-    let i = ((tmp >> 45) & 127) as usize;
-    let k = (tmp as i64) >> 52;
-    let iz = ix.wrapping_sub(tmp & (0xFFF << 52));
-    let z = f64::from_bits(iz);
-    let invc = LOG_INVC[i];
-    // z = z_hi + z_lo with z_hi of 43 bits: z_hi·invc (≤ 53 bits) and z_hi·invc − 1 (close
-    // to 1, Sterbenz) are exact, so r = a + b is known to ~2^-100.
-    let z_hi = f64::from_bits(iz & !0x3FF);
-    let a = z_hi * invc - 1.0;
-    let b = (z - z_hi) * invc;
-    let kd = k as f64;
-    // s + e1 = k·LN2_HI + LOG_C_HI exactly (Fast2Sum: |k ln2| ≥ 0.69 > |ln c| or k = 0).
-    let t1 = kd * LN2_HI;
-    let t2 = LOG_C_HI[i];
-    let s = t1 + t2;
-    let e1 = (t1 - s) + t2;
-    // hi + e2 = s + a exactly (TwoSum: no order between |s| and |a|).
-    let hi = s + a;
-    let bb = hi - s;
-    let e2 = (s - (hi - bb)) + (a - bb);
-    let lo = e1 + e2 + kd * LN2_LO + LOG_C_LO[i] + b + log1p_tail(a + b);
-    hi + lo
+    d + log1p_tail(d)
 }
 
 /// Taylor coefficients of `tanh` for `x^3, x^5, …, x^25`:

@@ -268,3 +268,36 @@ fn trig_equals_libm_bit_for_bit() {
         assert_eq!(cos(x).to_bits(), want.1.to_bits(), "cos({x})");
     }
 }
+
+#[test]
+fn two_lane_functions_equal_the_scalar_ones_bit_for_bit() {
+    use wide::f64x2;
+    // Arguments of every kind the scalar functions branch on: the table ranges, the points
+    // next to 1 (ln's series) and to ±708 (exp's limit), subnormals, zeros, infinities and
+    // NaN, paired with each other so that a lane that falls back shares its pair with one
+    // that does not.
+    let mut xs: Vec<f64> = samples(-750.0, 750.0, 40_000, 21).collect();
+    xs.extend(samples(-2.0, 2.0, 40_000, 22));
+    xs.extend(samples(-1022.0, 1023.0, 40_000, 23).map(|e| 2f64.powf(e)));
+    xs.extend(samples(0.98, 1.02, 20_000, 24));
+    for edge in [708.0f64, -708.0, 1.0 - 0.0078125, 1.0 + 0.0078125, 1.0, f64::MIN_POSITIVE] {
+        let b = edge.to_bits();
+        xs.extend((0..8).map(|d| f64::from_bits(b.wrapping_add(d).wrapping_sub(4))));
+    }
+    xs.extend([0.0, -0.0, 5e-324, -5e-324, 1e-310, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN]);
+    let n = xs.len();
+    for (j, &x0) in xs.iter().enumerate() {
+        // Each argument beside its neighbour and beside one far off in the list.
+        for x1 in [xs[(j + 1) % n], xs[(j * 7919 + 13) % n]] {
+            let v = f64x2::new([x0, x1]);
+            let [e0, e1] = exp_x2(v).to_array();
+            assert_eq!(
+                (e0.to_bits(), e1.to_bits()),
+                (exp(x0).to_bits(), exp(x1).to_bits()),
+                "exp_x2([{x0:e}, {x1:e}])"
+            );
+            let [l0, l1] = ln_x2(v).to_array();
+            assert_eq!((l0.to_bits(), l1.to_bits()), (ln(x0).to_bits(), ln(x1).to_bits()), "ln_x2([{x0:e}, {x1:e}])");
+        }
+    }
+}

@@ -17,6 +17,7 @@ use crate::fmath;
 use crate::model::{Nominal, V3};
 use crate::sim::integrator::BlockRate;
 use serde::{Deserialize, Serialize};
+use wide::f64x2;
 
 /// FTDO gains. Paper (section 3): `K1 = 20 I`, `K2 = 200 I`, `β1 = 0.7`, `β2 = 1.25` (SPEC 7.1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -53,10 +54,42 @@ pub fn phi(x: f64, beta1: f64, beta2: f64) -> (f64, f64) {
     let l = fmath::ln(a);
     let q1 = fmath::exp((beta1 - 1.0) * l);
     let q2 = fmath::exp((beta2 - 1.0) * l);
+    phi_from_powers(x, a, q1, q2, beta1, beta2)
+}
+
+/// `(φ1, φ2)` from `a = |x|` and the powers `q_k = a^(β_k − 1)`.
+#[inline(always)]
+fn phi_from_powers(x: f64, a: f64, q1: f64, q2: f64, beta1: f64, beta2: f64) -> (f64, f64) {
     let phi1 = a * (q1 + q2);
     let dphi1 = beta1 * q1 + beta2 * q2;
     let s = if x > 0.0 { 1.0 } else { -1.0 };
     (s * phi1, s * (phi1 * dphi1))
+}
+
+/// [`phi`] of the three components at once, bit for bit: the three logarithms and six
+/// exponentials go through the two-lane functions ([`fmath::ln_x2`], [`fmath::exp_x2`]) as
+/// two and three pairs. A zero component (where `φ` is zero, not a power) takes the scalar
+/// path for all three.
+#[inline]
+pub fn phi3(x: &V3, beta1: f64, beta2: f64) -> (V3, V3) {
+    if x.iter().any(|&v| v == 0.0) {
+        let (mut phi1, mut phi2) = (V3::zeros(), V3::zeros());
+        for i in 0..3 {
+            (phi1[i], phi2[i]) = phi(x[i], beta1, beta2);
+        }
+        return (phi1, phi2);
+    }
+    let a = x.abs();
+    let (c1, c2) = (f64x2::splat(beta1 - 1.0), f64x2::splat(beta2 - 1.0));
+    let l01 = fmath::ln_x2(f64x2::new([a[0], a[1]]));
+    let l2 = fmath::ln(a[2]);
+    let q1_01 = fmath::exp_x2(c1 * l01).to_array();
+    let q2_01 = fmath::exp_x2(c2 * l01).to_array();
+    let [q1_2, q2_2] = fmath::exp_x2(f64x2::new([beta1 - 1.0, beta2 - 1.0]) * f64x2::splat(l2)).to_array();
+    let p0 = phi_from_powers(x[0], a[0], q1_01[0], q2_01[0], beta1, beta2);
+    let p1 = phi_from_powers(x[1], a[1], q1_01[1], q2_01[1], beta1, beta2);
+    let p2 = phi_from_powers(x[2], a[2], q1_2, q2_2, beta1, beta2);
+    (V3::new(p0.0, p1.0, p2.0), V3::new(p0.1, p1.1, p2.1))
 }
 
 #[derive(Clone, Debug)]
@@ -88,11 +121,7 @@ impl Observer for Ftdo {
     #[inline]
     fn derivative(&self, x: &ObsState, nu: &V3, cd: &V3, tau: &V3) -> ObsState {
         let sigma1_tilde = self.m.component_mul(nu) - x[0];
-        let mut phi1 = V3::zeros();
-        let mut phi2 = V3::zeros();
-        for i in 0..3 {
-            (phi1[i], phi2[i]) = phi(sigma1_tilde[i], self.beta1, self.beta2);
-        }
+        let (phi1, phi2) = phi3(&sigma1_tilde, self.beta1, self.beta2);
         [tau - cd + x[1] + self.k1.component_mul(&phi1), self.k2.component_mul(&phi2)]
     }
 
@@ -160,6 +189,33 @@ mod tests {
         // Near zero φ2 ~ β1|x|^(2β1−1) = 0.7 |x|^0.4 → 0.
         let (_, p) = phi(1e-300, b1, b2);
         assert!(p > 0.0 && p < 1e-110);
+    }
+
+    #[test]
+    fn phi3_is_phi_per_component_bit_for_bit() {
+        // Components of every size the observer meets (σ̃1 chatters down to ~1e-12 and starts
+        // near 1e2), with signs, zeros and subnormals mixed into the same vector.
+        let mut s = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut next = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+            match s % 16 {
+                0 => 0.0,
+                1 => 5e-324 * (1.0 + (s >> 40) as f64),
+                2 => 1.0 + (u - 0.5) * 0.02,
+                _ => (if s & 1 == 0 { 1.0 } else { -1.0 }) * libm::exp(-40.0 + 46.0 * u),
+            }
+        };
+        for (b1, b2) in [(0.7, 1.25), (0.51, 1.99), (0.95, 1.05)] {
+            for _ in 0..100_000 {
+                let x = V3::new(next(), next(), next());
+                let (p1, p2) = phi3(&x, b1, b2);
+                for i in 0..3 {
+                    let (q1, q2) = phi(x[i], b1, b2);
+                    assert_eq!((p1[i].to_bits(), p2[i].to_bits()), (q1.to_bits(), q2.to_bits()), "x = {x:?}, i = {i}");
+                }
+            }
+        }
     }
 
     #[test]
