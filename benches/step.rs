@@ -13,7 +13,7 @@ fn main() {
     let base = Scenario::paper_case(1);
     println!("ns per RK4 step, case 1, {} steps per run, best of {reps}", base.integrator.steps());
     let mut json = Vec::new();
-    for l in base.loops.iter().filter(|l| only.as_ref().map_or(true, |id| *id == l.id)) {
+    for l in base.loops.iter().filter(|l| only.as_ref().is_none_or(|id| *id == l.id)) {
         let mut s = base.clone();
         s.loops = vec![l.clone()];
         let mut best = f64::INFINITY;

@@ -325,7 +325,7 @@ fn remove_stale_temps(dir: &Path, only_for: Option<&str>) {
     let Ok(entries) = fs::read_dir(dir) else { return };
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
-        let ours = only_for.map_or(true, |f| name.starts_with(&format!(".{f}.tmp-")));
+        let ours = only_for.is_none_or(|f| name.starts_with(&format!(".{f}.tmp-")));
         // A lock file being made by another process (see OutputLock::acquire) is not stale.
         let lock_in_making = name.rfind(".tmp-").is_some_and(|i| name[..i].ends_with(".lock"));
         if ours && !lock_in_making && is_temp_name(&name) {

@@ -328,7 +328,7 @@ impl Sweep {
             .collect();
         let loop_ids = ids
             .iter()
-            .filter(|id| spec.loops.as_ref().map_or(true, |sel| sel.iter().any(|s| s == *id)))
+            .filter(|id| spec.loops.as_ref().is_none_or(|sel| sel.iter().any(|s| s == *id)))
             .map(|s| s.to_string())
             .collect();
         let base = serde_json::to_value(&spec.base).map_err(|e| err("base", e.to_string()))?;

@@ -133,7 +133,7 @@ fn sweep_specs_never_panic_and_validate_exactly() {
                 let last = sw.len() - 1;
                 prop_assert!(sw.scenario(last).is_ok());
                 prop_assert!(sw.scenario(sw.len()).is_err());
-            } else if (1..=2).contains(&counts.len()) && size.map_or(true, |s| s > MAX_POINTS as u64) {
+            } else if (1..=2).contains(&counts.len()) && size.is_none_or(|s| s > MAX_POINTS as u64) {
                 prop_assert!(result.as_ref().unwrap_err().to_string().contains("at most 1000000"));
             }
             // The oracle, on small well-formed grids: one spec per point.

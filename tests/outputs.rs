@@ -33,7 +33,7 @@ fn run(config: &Path, out: &Path) -> std::process::Output {
 fn assert_one_complete_result(out: &Path, s: &Scenario) {
     let steps = (s.integrator.t_end / s.integrator.dt).round() as usize;
     let every = s.recorder.every as usize;
-    let rows = steps / every + 1 + usize::from(steps % every != 0);
+    let rows = steps / every + 1 + usize::from(!steps.is_multiple_of(every));
     let mut want: Vec<String> = s.loops.iter().map(|l| format!("{}.csv", l.id)).collect();
     want.push("metrics.json".into());
     want.sort();

@@ -45,7 +45,7 @@ pub struct Recorder {
 impl Recorder {
     /// Samples kept for a run of `n_steps` steps: steps 0, every, 2·every, … and step n.
     pub fn samples_for(n_steps: u64, every: u64) -> u64 {
-        n_steps / every + 1 + u64::from(n_steps % every != 0)
+        n_steps / every + 1 + u64::from(!n_steps.is_multiple_of(every))
     }
 
     pub fn new(names: Vec<&'static str>, n_steps: u64, every: u64) -> Self {
@@ -70,7 +70,7 @@ impl Recorder {
     /// Whether step `k` of `n` is kept.
     #[inline]
     pub fn keeps(&self, k: u64, n: u64) -> bool {
-        k % self.every == 0 || k == n
+        k.is_multiple_of(self.every) || k == n
     }
 
     /// Appends one row; `row` has one value per channel, in order.

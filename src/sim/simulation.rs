@@ -146,7 +146,7 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
     fn observe(&mut self, k: u64, exo: &Exo) -> bool {
         let t = k as f64 * self.dt;
         let held = match self.control_every {
-            Some(m) if k % m != 0 => self.held,
+            Some(m) if !k.is_multiple_of(m) => self.held,
             _ => None,
         };
         let out = self.sys.eval_into(exo, &self.x, held.as_ref(), &mut self.k1);

@@ -243,7 +243,7 @@ impl LoopSearch {
         }
         let improves = |o: &RunOutcome, best: &Option<(Vec<f64>, RunOutcome, u32)>| {
             limit.is_some_and(|l| feasible(o, l))
-                && best.as_ref().map_or(true, |b| o.objective.unwrap() < b.1.objective.unwrap())
+                && best.as_ref().is_none_or(|b| o.objective.unwrap() < b.1.objective.unwrap())
         };
         if improves(o, &self.best) {
             self.best = Some((x.to_vec(), o.clone(), self.evaluations));

@@ -135,7 +135,7 @@ pub fn apply(doc: &mut Value, m: &Mutation) {
         3 => {
             if let Value::Array(a) = node {
                 if let Some(x) = a.first().cloned() {
-                    a.extend(std::iter::repeat(x).take(100));
+                    a.extend(std::iter::repeat_n(x, 100));
                 }
             }
         }
