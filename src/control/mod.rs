@@ -102,8 +102,10 @@ impl ControllerConfig {
     }
 }
 
-/// `tanh` element-wise, with [`crate::fmath`] (deterministic: native and wasm agree bit for bit).
+/// `tanh` element-wise, with [`crate::fmath`] (deterministic: native and wasm agree bit for
+/// bit): `x` and `y` as a pair ([`fmath::tanh_x2`]), `z` alone.
 #[inline]
 pub(crate) fn tanh3(v: &V3) -> V3 {
-    V3::new(fmath::tanh(v.x), fmath::tanh(v.y), fmath::tanh(v.z))
+    let [x, y] = fmath::tanh_x2(wide::f64x2::new([v.x, v.y])).to_array();
+    V3::new(x, y, fmath::tanh(v.z))
 }

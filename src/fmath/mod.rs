@@ -32,7 +32,7 @@ mod tables;
 mod lanes;
 mod trig;
 
-pub use lanes::{exp_x2, ln_x2, Lane};
+pub use lanes::{exp_x2, ln_x2, tanh_x2, Lane};
 pub use trig::{cos, sin, sincos};
 
 use tables::{EXP_HI, EXP_TAIL, LOG_C_HI, LOG_C_LO, LOG_INVC};
@@ -104,15 +104,6 @@ pub fn exp(x: f64) -> f64 {
     }
     let (scale, tmp) = exp_parts(x);
     scale + scale * tmp
-}
-
-/// `e^x − 1` for `|x| < 708`, accurate for small `x` too: `scale − 1` is exact while
-/// `scale ∈ [1/2, 2]`, and at `x ≈ 0` `scale = 1` and the result is `tmp`, whose leading term
-/// is `r = x` exactly.
-#[inline(always)]
-fn expm1_fast(x: f64) -> f64 {
-    let (scale, tmp) = exp_parts(x);
-    (scale - 1.0) + scale * tmp
 }
 
 /// `ln(1 + r) − r` for `|r| < 2^-7`: the Taylor series to `r⁹` (remainder `< |r|^10/10`).
@@ -200,6 +191,65 @@ const TANH_C: [f64; 12] = [
     1.5918905069328964e-05,
 ];
 
+/// Above this `|x|` [`tanh`] uses `t = e^{2|x|} − 1` (`ln(5/3)/2`), below it the series.
+const TANH_EXP_ABOVE: f64 = 0.255_412_811_882_995_3;
+/// Above this `|x|` (`ln 3 / 2`) the form `1 − 2/(t + 2)`, below it `t/(t + 2)`.
+const TANH_ONE_MINUS_ABOVE: f64 = 0.549_306_144_334_054_8;
+/// Below this `|x|` the series' first six terms suffice.
+const TANH_SHORT_BELOW: f64 = 0.03125;
+
+/// `e^x − 1` from [`exp_parts`]'s `(scale, tmp)`, accurate for small `x` too: `scale − 1`
+/// is exact while `scale ∈ [1/2, 2]`, and at `x ≈ 0` `scale = 1` and the result is `tmp`,
+/// whose leading term is `r = x` exactly.
+#[inline(always)]
+fn expm1_combine<T: Lane>(scale: T, tmp: T) -> T {
+    (scale - T::splat(1.0)) + scale * tmp
+}
+
+/// The numerator of `tanh |x|` over `t + 2`: `t/(t + 2)`, or the `2` of `1 − 2/(t + 2)`.
+#[inline(always)]
+fn tanh_numerator(a: f64, t: f64) -> f64 {
+    if a > TANH_ONE_MINUS_ABOVE {
+        2.0
+    } else {
+        t
+    }
+}
+
+/// `tanh |x|` from the quotient `q` = numerator / `(t + 2)`.
+#[inline(always)]
+fn tanh_from_quotient(a: f64, q: f64) -> f64 {
+    if a > TANH_ONE_MINUS_ABOVE {
+        1.0 - q
+    } else {
+        q
+    }
+}
+
+// The series `x + x·z·p(z)`, `z = x²`, `p = Σ c_k z^(k−1)`. The terms fall by (x/(π/2))²
+// each: ≤ 0.0265 for x ≤ ln(5/3)/2, where 12 terms (to x^25) leave a remainder below 2^-62
+// relative; ≤ 4e-4 for x < 1/32, where 6 terms (to x^13) leave one below 2^-58 relative
+// (0.03 ulp). Estrin's scheme keeps the dependency chain short; its rounding only touches the
+// tail x·z·p (≤ x/30), not x.
+
+/// `p(z)` to `x^13`, for `|x| < 1/32`.
+#[inline(always)]
+fn tanh_p_short<T: Lane>(z: T, z2: T) -> T {
+    let c = TANH_C.map(T::splat);
+    (c[0] + c[1] * z) + z2 * ((c[2] + c[3] * z) + z2 * (c[4] + c[5] * z))
+}
+
+/// `p(z)` to `x^25`, for `1/32 ≤ |x| ≤ ln(5/3)/2`.
+#[inline(always)]
+fn tanh_p_long<T: Lane>(z: T, z2: T) -> T {
+    let c = TANH_C.map(T::splat);
+    let z4 = z2 * z2;
+    let q0 = (c[0] + c[1] * z) + z2 * (c[2] + c[3] * z);
+    let q1 = (c[4] + c[5] * z) + z2 * (c[6] + c[7] * z);
+    let q2 = (c[8] + c[9] * z) + z2 * (c[10] + c[11] * z);
+    q0 + z4 * (q1 + z4 * q2)
+}
+
 /// `tanh x` with one table exponential; `libm::tanh` for `|x| ≥ 22` (where it is ±1) and NaN.
 #[inline]
 pub fn tanh(x: f64) -> f64 {
@@ -211,29 +261,14 @@ pub fn tanh(x: f64) -> f64 {
     // Above ln(5/3)/2, libm's two forms with a more accurate t = e^{2|x|} − 1 (near 1,
     // 1 − 2/(t + 2) keeps the small 2/(t + 2) accurate); below, where libm loses up to
     // 2 ulp, the odd Taylor series (no division, ≈ 0.5 ulp).
-    let y = if a > 0.549_306_144_334_054_8 {
-        1.0 - 2.0 / (expm1_fast(2.0 * a) + 2.0)
-    } else if a > 0.255_412_811_882_995_3 {
-        let t = expm1_fast(2.0 * a);
-        t / (t + 2.0)
+    let y = if a > TANH_EXP_ABOVE {
+        let (scale, tmp) = exp_parts(2.0 * a);
+        let t = expm1_combine(scale, tmp);
+        tanh_from_quotient(a, tanh_numerator(a, t) / (t + 2.0))
     } else {
-        // Taylor series x + x·z·p(z), z = x², p = Σ c_k z^(k−1). The terms fall by
-        // (x/(π/2))² each: ≤ 0.0265 for x ≤ ln(5/3)/2, where 12 terms (to x^25) leave a
-        // remainder below 2^-62 relative; ≤ 4e-4 for x < 1/32, where 6 terms (to x^13)
-        // leave one below 2^-58 relative (0.03 ulp). Estrin's scheme keeps the dependency
-        // chain short; its rounding only touches the tail x·z·p (≤ x/30), not x.
         let z = a * a;
         let z2 = z * z;
-        let c = &TANH_C;
-        let p = if a < 0.03125 {
-            (c[0] + c[1] * z) + z2 * ((c[2] + c[3] * z) + z2 * (c[4] + c[5] * z))
-        } else {
-            let z4 = z2 * z2;
-            let q0 = (c[0] + c[1] * z) + z2 * (c[2] + c[3] * z);
-            let q1 = (c[4] + c[5] * z) + z2 * (c[6] + c[7] * z);
-            let q2 = (c[8] + c[9] * z) + z2 * (c[10] + c[11] * z);
-            q0 + z4 * (q1 + z4 * q2)
-        };
+        let p = if a < TANH_SHORT_BELOW { tanh_p_short(z, z2) } else { tanh_p_long(z, z2) };
         a + (a * z) * p
     };
     if x.is_sign_negative() {

@@ -280,7 +280,14 @@ fn two_lane_functions_equal_the_scalar_ones_bit_for_bit() {
     xs.extend(samples(-2.0, 2.0, 40_000, 22));
     xs.extend(samples(-1022.0, 1023.0, 40_000, 23).map(|e| 2f64.powf(e)));
     xs.extend(samples(0.98, 1.02, 20_000, 24));
-    for edge in [708.0f64, -708.0, 1.0 - 0.0078125, 1.0 + 0.0078125, 1.0, f64::MIN_POSITIVE] {
+    xs.extend(samples(-0.7, 0.7, 40_000, 25));
+    xs.extend(samples(-0.05, 0.05, 20_000, 26));
+    #[rustfmt::skip]
+    let edges = [
+        708.0f64, -708.0, 1.0 - 0.0078125, 1.0 + 0.0078125, 1.0, f64::MIN_POSITIVE,
+        super::TANH_EXP_ABOVE, -super::TANH_EXP_ABOVE, super::TANH_ONE_MINUS_ABOVE, super::TANH_SHORT_BELOW, 22.0, -22.0,
+    ];
+    for edge in edges {
         let b = edge.to_bits();
         xs.extend((0..8).map(|d| f64::from_bits(b.wrapping_add(d).wrapping_sub(4))));
     }
@@ -298,6 +305,12 @@ fn two_lane_functions_equal_the_scalar_ones_bit_for_bit() {
             );
             let [l0, l1] = ln_x2(v).to_array();
             assert_eq!((l0.to_bits(), l1.to_bits()), (ln(x0).to_bits(), ln(x1).to_bits()), "ln_x2([{x0:e}, {x1:e}])");
+            let [t0, t1] = tanh_x2(v).to_array();
+            assert_eq!(
+                (t0.to_bits(), t1.to_bits()),
+                (tanh(x0).to_bits(), tanh(x1).to_bits()),
+                "tanh_x2([{x0:e}, {x1:e}])"
+            );
         }
     }
 }
