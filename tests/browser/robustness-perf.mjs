@@ -1,14 +1,15 @@
 #!/usr/bin/env node
-// By hand: `node tests/browser/robustness-perf.mjs [--native]` (after `make site`). Runs the
-// Robustness view's DEFAULT map in headless Chromium — μ 0…1 × a 0…4 on 21 × 21 points, the
-// paper's three loops, base = Case 1 at its defaults (100 s runs) — and prints the page's wall
-// time, its worker count and throughput, the main thread's longest frame gap meanwhile, and
-// what the map shows per loop. Saves docs/screenshots/robustness.png with ROV_SCREENSHOTS=1
-// (`make screenshots`). With --native, also runs
-// `rov-sim sweep --spec docs/default-map.json` and checks the page's CSV equals it byte for byte.
+// `make bench-map`, or by hand: `node tests/browser/robustness-perf.mjs [--native]` (after
+// `make site`). Runs the Robustness view's DEFAULT map in headless Chromium — μ 0…1 × a 0…4
+// on 21 × 21 points, the paper's three loops, base = Case 1 at its defaults (100 s runs) —
+// and prints the page's wall time, its worker count and throughput, the main thread's longest
+// frame gap meanwhile, and what the map shows per loop. Saves docs/screenshots/robustness.png
+// with ROV_SCREENSHOTS=1 (`make screenshots`). With --native, also runs `rov-sim sweep --spec
+// docs/default-map.json`, checks the page's CSV equals it byte for byte and prints the
+// page/native ratio against issue 10's goal (≤ 1.3×).
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
-import { cpus, tmpdir } from 'node:os';
+import { cpus, loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { NATIVE, ROOT, SAVE_SCREENSHOTS, SHOTS, downloadOf, launch, openPage, requirePrerequisites, startSite, waitFinished } from './helpers.mjs';
 
@@ -83,8 +84,12 @@ try {
     const out = join(mkdtempSync(join(tmpdir(), 'rov-map-')), 'map.csv');
     const t1 = Date.now();
     execFileSync(NATIVE, ['sweep', '--spec', join(ROOT, 'docs', 'default-map.json'), '--out', out, '--quiet'], { stdio: ['ignore', 'ignore', 'inherit'] });
+    const nativeS = (Date.now() - t1) / 1000;
     const same = readFileSync(out, 'utf8') === csv;
-    console.log(`native rov-sim sweep --spec docs/default-map.json: ${((Date.now() - t1) / 1000).toFixed(1)} s; CSV ${same ? 'identical to the page\'s, byte for byte' : 'DIFFERS from the page\'s'}`);
+    console.log(`native rov-sim sweep --spec docs/default-map.json: ${nativeS.toFixed(1)} s; CSV ${same ? 'identical to the page\'s, byte for byte' : 'DIFFERS from the page\'s'}`);
+    // Issue 10's goal, on the same machine minutes apart (both wall times: unreliable under load).
+    const ratio = wall / nativeS;
+    console.log(`page / native: ${wall.toFixed(1)} s / ${nativeS.toFixed(1)} s = ${ratio.toFixed(2)}× (goal ≤ 1.3×: ${ratio <= 1.3 ? 'met' : 'MISSED'}); load average ${loadavg().map((l) => l.toFixed(2)).join(', ')}`);
     if (!same) process.exitCode = 1;
   }
   if (page.problems.length) {
