@@ -360,6 +360,15 @@ test('progress shows points, elapsed and remaining time; Cancel stops the pool; 
   // (The estimate reads "1 min 6 s" once it passes a minute, as on a busy machine.)
   assert.match(await p.textContent('#map-status-text'), /^Running: \d+ of 441 points \(\d+ %\), [\d.]+ s elapsed, about ([\d.]+ s|\d+ min \d+ s) left; \d+ worker\(s\)\.$/);
   assert.equal(await p.isDisabled('#map-run'), true);
+  // While points arrive the maps are redrawn at most once a second (each redraw repaints
+  // every cell, on the workers' cores); a display change still redraws them at once.
+  const ftdoCanvas = 'figure.map[data-loop="proposed_ftdo"] canvas';
+  const label = await p.getAttribute(ftdoCanvas, 'aria-label');
+  const t0 = Date.now();
+  await p.selectOption('[data-map="dof"]', '1');
+  await p.waitForFunction(([sel, old]) => document.querySelector(sel).getAttribute('aria-label') !== old, [ftdoCanvas, label], { timeout: 5000, polling: 'raf' });
+  const redrawMs = Date.now() - t0;
+  assert.ok(redrawMs < 500, `the maps took ${redrawMs} ms to show another DOF during a run`);
   await p.click('#map-cancel');
   await p.waitForSelector('#map-status[data-state="cancelled"]');
   const done = await p.getAttribute('figure.map[data-loop="proposed_ftdo"]', 'data-pending').then((x) => 441 - Number(x));

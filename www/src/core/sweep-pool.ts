@@ -1,7 +1,7 @@
 // The page's side of the sweep workers. A pool of one worker per core runs a map: each worker
-// builds its own `Sweep` from the same spec, then asks for point indices from one queue here
-// (the next index goes to whichever worker finishes first, so slow regions of the grid do not
-// leave a worker idle). Cancel terminates the pool. The planner is one more worker that stays:
+// builds its own `Sweep` from the same spec, then takes point indices from one queue here
+// (two in flight per worker; each further index goes to whichever worker finishes a point
+// first, so slow regions of the grid do not leave a worker idle). Cancel terminates the pool. The planner is one more worker that stays:
 // it validates settings while they are typed and looks up a point's scenario for a click.
 import type { Scenario, SweepRow, SweepSpec } from '../../pkg/rov_sim.js';
 import type { FromSweepWorker, SweepInfo, ToSweepWorker } from './sweep-protocol';
@@ -79,6 +79,11 @@ export class SweepPool {
           this.size = m.size;
           this.on.ready(m);
         }
+        // Two indices in flight per worker: the next one waits in the worker's own queue, so
+        // it starts the moment a point ends instead of after a round trip through this
+        // thread (which may be busy drawing). At the end a worker holds at most one point
+        // the other could have taken.
+        this.give(w);
         this.give(w);
         break;
       case 'point':

@@ -31,6 +31,11 @@ export interface RobustnessHost {
 }
 
 const VALIDATE_MS = 300;
+/** A running map's progress line is redrawn at most this often (ms), its maps at most every
+ *  MAP_EVERY_MS: a full redraw of the maps costs the main thread ~10 ms, and the
+ *  compositor as much again, taken from the workers on a 2-core machine. */
+const DRAW_EVERY_MS = 250;
+const MAP_EVERY_MS = 1000;
 // Loop-steps per second per worker for the time estimate before a first map has measured it
 // (three loops of 10⁵ RK4 steps take ~0.2 s in Chromium's wasm on this project's CI machine).
 const GUESS_RATE = 1.5e6;
@@ -45,6 +50,13 @@ export class Robustness {
   private choicesKey = '';
   private validateTimer = 0;
   private drawQueued = false;
+  /** A redraw held back while points arrive (see `scheduleDraw`), and when the last redraw
+   *  and the last redraw of the maps ran. */
+  private drawTimer: ReturnType<typeof setTimeout> | null = null;
+  private lastDraw = -Infinity;
+  private lastMapDraw = -Infinity;
+  /** The next redraw must include the maps. */
+  private drawAll = false;
   private visible = false;
   private dirtyBase = true;
   private rate: number | null = null; // measured loop-steps/s per worker
@@ -205,7 +217,7 @@ export class Robustness {
         run.rows[p.index] = p.rows;
         run.csv[p.index] = p.csv;
         run.done++;
-        this.scheduleDraw();
+        this.scheduleDraw(true);
       },
       done: () => {
         if (this.run !== run) return;
@@ -276,16 +288,44 @@ export class Robustness {
   }
 
   // ---------------------------------------------------------------- maps
-  private scheduleDraw(): void {
+  /**
+   * Redraws on the next frame. While a map runs, points arrive every few milliseconds, and
+   * each redraw of the maps repaints every cell: on a 2-core machine that main-thread time
+   * (and the compositor's) is taken from the two workers. So a point (`point`) redraws the
+   * progress line at most every DRAW_EVERY_MS and the maps at most every MAP_EVERY_MS;
+   * anything else (the first and the last point, a display change, a cancellation) redraws
+   * everything on the next frame, and overtakes a redraw held back.
+   */
+  private scheduleDraw(point = false): void {
+    const held = point && this.run?.state === 'running';
+    const wait = held ? this.lastDraw + DRAW_EVERY_MS - performance.now() : 0;
+    if (!held) this.drawAll = true;
+    if (wait <= 0 && this.drawTimer !== null) {
+      clearTimeout(this.drawTimer);
+      this.drawTimer = null;
+      this.drawQueued = false;
+    }
     if (this.drawQueued) return;
     this.drawQueued = true;
-    requestAnimationFrame(() => {
-      this.drawQueued = false;
-      const run = this.run;
-      if (!run?.info) return;
-      if (run.state === 'running') this.progressText(run);
-      this.mapSet.draw(run, this.settings);
-    });
+    const frame = () =>
+      requestAnimationFrame(() => {
+        this.drawQueued = false;
+        const run = this.run;
+        if (!run?.info) return;
+        const now = performance.now();
+        this.lastDraw = now;
+        if (run.state === 'running') this.progressText(run);
+        if (!this.drawAll && now - this.lastMapDraw < MAP_EVERY_MS) return;
+        this.drawAll = false;
+        this.lastMapDraw = now;
+        this.mapSet.draw(run, this.settings);
+      });
+    if (wait > 0) {
+      this.drawTimer = setTimeout(() => {
+        this.drawTimer = null;
+        frame();
+      }, wait);
+    } else frame();
   }
   private async openPoint(i: number): Promise<void> {
     const run = this.run;
