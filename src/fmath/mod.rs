@@ -5,8 +5,9 @@
 //! called out of line. The ones here are table-driven, division-free where possible and
 //! inlined, yet still **plain IEEE-754 `f64` arithmetic** — additions, multiplications,
 //! divisions and bit manipulation, no fused multiply-add (Rust never contracts `a * b + c`),
-//! no platform intrinsics — so they give the same bits on x86_64 and wasm32, which the Node
-//! parity tests check value by value.
+//! and in the two-lane versions only SIMD additions, multiplications and divisions, which
+//! round lane by lane as the scalar ones do — so they give the same bits on x86_64 and
+//! wasm32, which the Node parity tests check value by value.
 //!
 //! Accuracy (measured by `tests` against double-double references, and against `libm`):
 //!
@@ -23,6 +24,10 @@
 //!   and medium cases) and kernels, inlined, computing the reduction once for both values;
 //!   the **same bits** as `libm::sin`/`libm::cos` for every input.
 //!
+//! * [`exp_x2`], [`ln_x2`], [`tanh_x2`]: the same functions on two lanes (`wide::f64x2`), for
+//!   the FTDO's `φ` and the controllers' switching terms; each lane gives the scalar
+//!   function's bits (the float steps are the same generic code, see `lanes.rs`).
+//!
 //! Outside the fast ranges (`|x| ≥ 708` for `exp`, non-normal or non-positive `x` for `ln`,
 //! `|x| ≥ 22` for `tanh`, `|x| ≥ 2^20·π/2` for the trigonometric ones, and every NaN or
 //! infinity) each function returns `libm`'s value, so special cases behave exactly as before.
@@ -32,7 +37,8 @@ mod tables;
 mod lanes;
 mod trig;
 
-pub use lanes::{exp_x2, ln_x2, tanh_x2, Lane};
+pub use lanes::{exp_x2, ln_x2, tanh_x2};
+use lanes::Lane;
 pub use trig::{cos, sin, sincos};
 
 use tables::{EXP_HI, EXP_TAIL, LOG_C_HI, LOG_C_LO, LOG_INVC};
