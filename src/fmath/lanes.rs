@@ -1,20 +1,20 @@
-//! Two-lane [`exp`](super::exp), [`ln`](super::ln) and [`tanh`](super::tanh) on [`wide::f64x2`]: SSE2 natively,
-//! `simd128` in the wasm build, plain arrays elsewhere.
+//! Two-lane [`exp`](super::exp), [`ln`](super::ln) and [`tanh`](super::tanh) on
+//! [`wide::f64x2`]: SSE2 natively, `simd128` in the wasm build, plain arrays elsewhere.
 //!
 //! Each lane gives **the same bits** as the scalar function: the floating-point steps are the
-//! very same generic code (`exp_reduce`, `exp_tmp`, `ln_combine` in the parent module,
-//! written once over [`Lane`]), lane-wise IEEE-754 additions and multiplications round
-//! exactly as scalar ones, and the table look-ups and exponent bits are done per lane with the
-//! scalar helpers. A lane outside the table range (or within `2^-7` of 1 for `ln`) sends the
-//! pair to the scalar function, so special cases stay `libm`'s; so does a pair whose lanes
-//! take different branches of `tanh`'s (the exponential and the series). The FTDO's `φ`
-//! (eq 7) needs three logarithms and six exponentials per evaluation, each controller's
-//! switching term (eqs 17, 26) three `tanh`; pairing them halves the arithmetic.
+//! very same generic code (`exp_reduce`, `exp_tmp`, `ln_combine`, the `tanh` series in the
+//! parent module, written once over [`Lane`]); lane-wise IEEE-754 additions, multiplications
+//! and divisions round exactly as scalar ones; and the table look-ups and exponent bits are
+//! done per lane with the scalar helpers. A lane outside the table range (or within `2^-7` of
+//! 1 for `ln`) sends the pair to the scalar function, so special cases stay `libm`'s; so does
+//! a pair whose lanes take different branches of `tanh` (the exponential and the series).
+//! The FTDO's `φ` (eq 7) needs three logarithms and six exponentials per evaluation, each
+//! controller's switching term (eqs 17, 26) three `tanh`: they go through here in pairs.
 
 use super::tables::{LOG_C_HI, LOG_C_LO, LOG_INVC};
 use super::{
     exp, exp_reduce, exp_table, exp_tmp, expm1_combine, ln, ln_combine, ln_in_table, ln_split, tanh,
-    tanh_from_quotient, tanh_numerator, tanh_p_long, tanh_p_short, TANH_EXP_ABOVE, TANH_SHORT_BELOW,
+    tanh_from_quotient, tanh_numerator, tanh_p_long, tanh_p_short, tanh_series, TANH_EXP_ABOVE, TANH_SHORT_BELOW,
 };
 use core::ops::{Add, Mul, Sub};
 use wide::f64x2;
@@ -46,12 +46,18 @@ pub fn exp_x2(x: f64x2) -> f64x2 {
     if !(x0.abs() < 708.0 && x1.abs() < 708.0) {
         return f64x2::new([exp(x0), exp(x1)]);
     }
+    let (scale, tmp) = exp_parts_x2(x);
+    scale + scale * tmp
+}
+
+/// The parent module's `exp_parts` on two lanes: `(scale, tmp)` with `e^x = scale · (1 + tmp)`,
+/// for `|x| < 708` in both.
+#[inline(always)]
+fn exp_parts_x2(x: f64x2) -> (f64x2, f64x2) {
     let (shifted, r) = exp_reduce(x);
     let [s0, s1] = shifted.to_array();
     let ((scale0, tail0), (scale1, tail1)) = (exp_table(s0), exp_table(s1));
-    let scale = f64x2::new([scale0, scale1]);
-    let tmp = exp_tmp(f64x2::new([tail0, tail1]), r);
-    scale + scale * tmp
+    (f64x2::new([scale0, scale1]), exp_tmp(f64x2::new([tail0, tail1]), r))
 }
 
 /// `[ln x0, ln x1]`, bit for bit `[ln(x0), ln(x1)]`.
@@ -80,10 +86,8 @@ pub fn tanh_x2(x: f64x2) -> f64x2 {
     let a = x.abs();
     let [a0, a1] = a.to_array();
     let y = if a0 > TANH_EXP_ABOVE && a1 > TANH_EXP_ABOVE && a0 < 22.0 && a1 < 22.0 {
-        let (shifted, r) = exp_reduce(f64x2::splat(2.0) * a);
-        let [s0, s1] = shifted.to_array();
-        let ((scale0, tail0), (scale1, tail1)) = (exp_table(s0), exp_table(s1));
-        let t = expm1_combine(f64x2::new([scale0, scale1]), exp_tmp(f64x2::new([tail0, tail1]), r));
+        let (scale, tmp) = exp_parts_x2(f64x2::splat(2.0) * a);
+        let t = expm1_combine(scale, tmp);
         let [t0, t1] = t.to_array();
         let num = f64x2::new([tanh_numerator(a0, t0), tanh_numerator(a1, t1)]);
         let [q0, q1] = (num / (t + f64x2::splat(2.0))).to_array();
@@ -100,7 +104,7 @@ pub fn tanh_x2(x: f64x2) -> f64x2 {
                 f64x2::new([if short0 { s0 } else { l0 }, if short1 { s1 } else { l1 }])
             }
         };
-        (a + (a * z) * p).to_array()
+        tanh_series(a, z, p).to_array()
     } else {
         return f64x2::new([tanh(x0), tanh(x1)]);
     };

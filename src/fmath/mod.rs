@@ -37,8 +37,8 @@ mod tables;
 mod lanes;
 mod trig;
 
-pub use lanes::{exp_x2, ln_x2, tanh_x2};
 use lanes::Lane;
+pub use lanes::{exp_x2, ln_x2, tanh_x2};
 pub use trig::{cos, sin, sincos};
 
 use tables::{EXP_HI, EXP_TAIL, LOG_C_HI, LOG_C_LO, LOG_INVC};
@@ -125,9 +125,13 @@ fn log1p_tail<T: Lane>(r: T) -> T {
 /// of 1.
 #[inline(always)]
 fn ln_in_table(x: f64) -> bool {
-    // Positive normal finite: the bits lie in [MIN_POSITIVE, +inf).
+    positive_normal(x) && (x - 1.0).abs() >= 0.0078125
+}
+
+/// `x` positive, normal and finite: its bits lie in `[MIN_POSITIVE, +inf)`.
+#[inline(always)]
+fn positive_normal(x: f64) -> bool {
     x.to_bits().wrapping_sub(0x0010_0000_0000_0000) < 0x7FF0_0000_0000_0000 - 0x0010_0000_0000_0000
-        && (x - 1.0).abs() >= 0.0078125
 }
 
 /// The table inputs for `x = 2^k z`, `z ∈ [0x1.6p-1, 0x1.6p0)`: `(i, k, z, z_hi)`, piece `i`
@@ -170,8 +174,7 @@ pub fn ln(x: f64) -> f64 {
         let (i, kd, z, z_hi) = ln_split(x);
         return ln_combine(kd, z, z_hi, LOG_INVC[i], LOG_C_HI[i], LOG_C_LO[i]);
     }
-    // Positive normal finite: the bits lie in [MIN_POSITIVE, +inf).
-    if x.to_bits().wrapping_sub(0x0010_0000_0000_0000) >= 0x7FF0_0000_0000_0000 - 0x0010_0000_0000_0000 {
+    if !positive_normal(x) {
         return libm::log(x);
     }
     // Within 2^-7 of 1: the difference is exact (x ∈ [1/2, 2]) and the result is
@@ -197,9 +200,9 @@ const TANH_C: [f64; 12] = [
     1.5918905069328964e-05,
 ];
 
-/// Above this `|x|` [`tanh`] uses `t = e^{2|x|} − 1` (`ln(5/3)/2`), below it the series.
+/// `ln(5/3)/2`: above this `|x|` [`tanh`] uses `t = e^{2|x|} − 1`, below it the series.
 const TANH_EXP_ABOVE: f64 = 0.255_412_811_882_995_3;
-/// Above this `|x|` (`ln 3 / 2`) the form `1 − 2/(t + 2)`, below it `t/(t + 2)`.
+/// `ln 3 / 2`: above this `|x|` the form `1 − 2/(t + 2)`, below it `t/(t + 2)`.
 const TANH_ONE_MINUS_ABOVE: f64 = 0.549_306_144_334_054_8;
 /// Below this `|x|` the series' first six terms suffice.
 const TANH_SHORT_BELOW: f64 = 0.03125;
@@ -238,6 +241,12 @@ fn tanh_from_quotient(a: f64, q: f64) -> f64 {
 // (0.03 ulp). Estrin's scheme keeps the dependency chain short; its rounding only touches the
 // tail x·z·p (≤ x/30), not x.
 
+/// `tanh |x|` from the series: `a + a·z·p` with `a = |x|`, `z = a²`.
+#[inline(always)]
+fn tanh_series<T: Lane>(a: T, z: T, p: T) -> T {
+    a + (a * z) * p
+}
+
 /// `p(z)` to `x^13`, for `|x| < 1/32`.
 #[inline(always)]
 fn tanh_p_short<T: Lane>(z: T, z2: T) -> T {
@@ -275,7 +284,7 @@ pub fn tanh(x: f64) -> f64 {
         let z = a * a;
         let z2 = z * z;
         let p = if a < TANH_SHORT_BELOW { tanh_p_short(z, z2) } else { tanh_p_long(z, z2) };
-        a + (a * z) * p
+        tanh_series(a, z, p)
     };
     if x.is_sign_negative() {
         -y

@@ -66,9 +66,9 @@ fn phi_from_powers(x: f64, a: f64, q1: f64, q2: f64, beta1: f64, beta2: f64) -> 
     (s * phi1, s * (phi1 * dphi1))
 }
 
-/// [`phi`] of the three components at once, bit for bit: the three logarithms and six
-/// exponentials go through the two-lane functions ([`fmath::ln_x2`], [`fmath::exp_x2`]) as
-/// two and three pairs. A zero component (where `φ` is zero, not a power) takes the scalar
+/// [`phi`] of the three components at once, bit for bit: the logarithms of the first two
+/// as a pair ([`fmath::ln_x2`]) and the third alone, the six exponentials as three pairs
+/// ([`fmath::exp_x2`]). A zero component (where `φ` is zero, not a power) takes the scalar
 /// path for all three.
 #[inline]
 pub fn phi3(x: &V3, beta1: f64, beta2: f64) -> (V3, V3) {

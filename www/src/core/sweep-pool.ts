@@ -1,8 +1,9 @@
 // The page's side of the sweep workers. A pool of one worker per core runs a map: each worker
 // builds its own `Sweep` from the same spec, then takes point indices from one queue here
 // (two in flight per worker; each further index goes to whichever worker finishes a point
-// first, so slow regions of the grid do not leave a worker idle). Cancel terminates the pool. The planner is one more worker that stays:
-// it validates settings while they are typed and looks up a point's scenario for a click.
+// first, so slow regions of the grid do not leave a worker idle). Cancel terminates the pool.
+// The planner is one more worker that stays: it validates settings while they are typed and
+// looks up a point's scenario for a click.
 import type { Scenario, SweepRow, SweepSpec } from '../../pkg/rov_sim.js';
 import type { FromSweepWorker, SweepInfo, ToSweepWorker } from './sweep-protocol';
 

@@ -291,10 +291,10 @@ export class Robustness {
   /**
    * Redraws on the next frame. While a map runs, points arrive every few milliseconds, and
    * each redraw of the maps repaints every cell: on a 2-core machine that main-thread time
-   * (and the compositor's) is taken from the two workers. So a point (`point`) redraws the
-   * progress line at most every DRAW_EVERY_MS and the maps at most every MAP_EVERY_MS;
-   * anything else (the first and the last point, a display change, a cancellation) redraws
-   * everything on the next frame, and overtakes a redraw held back.
+   * (and the compositor's) is taken from the two workers. So a finished point (`point`)
+   * redraws the progress line at most every DRAW_EVERY_MS and the maps at most every
+   * MAP_EVERY_MS; anything else (the start and the end of a run, a display change, a
+   * cancellation) redraws everything on the next frame, and overtakes a redraw held back.
    */
   private scheduleDraw(point = false): void {
     const held = point && this.run?.state === 'running';
