@@ -104,7 +104,10 @@ impl ControllerConfig {
 
 /// `tanh` element-wise, with [`crate::fmath`] (deterministic: native and wasm agree bit for
 /// bit): `x` and `y` as a pair ([`fmath::tanh_x2`]), `z` alone.
-#[inline]
+// Always inlined, with `fmath::tanh`: in wasm a call costs more than natively, and these two
+// calls per evaluation were 2.4 % of a map point's instructions in Node (callgrind; natively
+// 0.1 %), for 100 bytes of gzipped module.
+#[inline(always)]
 pub(crate) fn tanh3(v: &V3) -> V3 {
     let [x, y] = fmath::tanh_x2(wide::f64x2::new([v.x, v.y])).to_array();
     V3::new(x, y, fmath::tanh(v.z))

@@ -266,7 +266,7 @@ fn tanh_p_long<T: Lane>(z: T, z2: T) -> T {
 }
 
 /// `tanh x` with one table exponential; `libm::tanh` for `|x| ≥ 22` (where it is ±1) and NaN.
-#[inline]
+#[inline(always)]
 pub fn tanh(x: f64) -> f64 {
     let a = x.abs();
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
