@@ -22,6 +22,9 @@ const OBS: usize = 6;
 #[derive(Clone, Copy, Debug)]
 pub struct Exo {
     pub reference: RefSample,
+    /// `τ_do / a`: the external disturbance (eq 29) without its scale `a`, which the loop
+    /// applies ([`ClosedLoop::disturbance_scale`]), so that one sample serves every scale of a
+    /// sweep (see [`super::exo`]).
     pub tau_do: V3,
 }
 
@@ -62,6 +65,9 @@ pub struct ClosedLoop<O, C, const N: usize> {
     pub plant: Plant,
     pub observer: O,
     pub controller: C,
+    /// The disturbance's scale `a` (eq 29; 1 for a disturbance without one): `τ_do` is
+    /// `a · exo.tau_do`, the product [`crate::disturbance::DisturbanceSignal::at`] forms.
+    pub disturbance_scale: f64,
 }
 
 impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
@@ -71,7 +77,7 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
     pub fn new(plant: Plant, observer: O, controller: C) -> Self {
         #[allow(clippy::let_unit_value)]
         let () = Self::LEN_MATCHES;
-        Self { plant, observer, controller }
+        Self { plant, observer, controller, disturbance_scale: 1.0 }
     }
 
     /// Name of state component `i` for divergence messages, e.g. `nu.r`, `observer.xi.u`.
@@ -168,7 +174,8 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
         let out = self.controller.evaluate(&c, &ctrl, &tau_d_hat);
         let tau = held.copied().unwrap_or(out.tau);
         put(dx, ETA, &c.j.apply(&c.nu));
-        put(dx, NU, &self.plant.nu_dot(&c.cd, &tau, &exo.tau_do));
+        let tau_do = exo.tau_do * self.disturbance_scale;
+        put(dx, NU, &self.plant.nu_dot(&c.cd, &tau, &tau_do));
         let dobs = self.observer.derivative(&obs, &c.nu, &c.cd, &tau);
         for (k, v) in dobs.iter().enumerate().take(O::DIM / 3) {
             put(dx, OBS + 3 * k, v);
@@ -179,7 +186,7 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
         StageOut {
             tau,
             tau_law: out.tau,
-            tau_d: self.plant.total_disturbance(&tau, &exo.tau_do),
+            tau_d: self.plant.total_disturbance(&tau, &tau_do),
             tau_d_hat,
             signals: out.signals,
         }

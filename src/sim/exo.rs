@@ -6,9 +6,11 @@
 //! next steps' mid-step (`t_k + dt/2`, RK4's two middle stages) and end-of-step (`t_{k+1}`)
 //! values and hands them to each loop. Sweeps go further: grid points that share the
 //! reference, the disturbance's shape and the time grid share one [`ExoTable`] of the whole
-//! run. The table holds the disturbance **unscaled**; the scale `a` multiplies it at use,
-//! `a · Σ` exactly as [`DisturbanceSignal::at`] computes it, so a sweep over
-//! `disturbance.scale` still gets the same bits as single runs. Times are `k·dt` and
+//! run. Every [`Exo`] here holds the disturbance **unscaled**: each loop multiplies it by the
+//! scale `a` as it evaluates ([`ClosedLoop`](super::closed_loop::ClosedLoop)), the same product
+//! `a · Σ` that [`DisturbanceSignal::at`] computes, so a sweep over `disturbance.scale` still
+//! gets the same bits as single runs. So a loop steps straight through a table's samples, which
+//! are laid out as the pairs it takes: nothing is copied per step. Times are `k·dt` and
 //! `(k + 0.5)·dt`, never accumulated.
 //!
 //! A table can also be filled by the run that uses it, chunk by chunk, and handed to the
@@ -19,7 +21,7 @@
 
 use crate::config::Scenario;
 use crate::disturbance::DisturbanceSignal;
-use crate::reference::{RefSample, Reference};
+use crate::reference::Reference;
 use crate::sim::closed_loop::Exo;
 
 /// Mid-step and end-of-step signals of one step: `[exo(t_k + dt/2), exo(t_{k+1})]`.
@@ -53,8 +55,7 @@ impl Key {
 #[derive(Clone, Debug)]
 pub struct ExoTable {
     key: Key,
-    reference: Vec<RefSample>,
-    tau_base: Vec<[f64; 3]>,
+    samples: Vec<Exo>,
 }
 
 impl ExoTable {
@@ -74,7 +75,7 @@ impl ExoTable {
         if len > MAX_TABLE_SAMPLES {
             return None;
         }
-        Some(Self { key, reference: Vec::with_capacity(len), tau_base: Vec::with_capacity(len) })
+        Some(Self { key, samples: Vec::with_capacity(len) })
     }
 
     fn full_len(&self) -> usize {
@@ -83,21 +84,19 @@ impl ExoTable {
 
     /// Computes the samples up to index `len` (exclusive) that are not in yet.
     fn fill_to(&mut self, len: usize) {
-        for i in self.reference.len() as u64..len.min(self.full_len()) as u64 {
+        for i in self.samples.len() as u64..len.min(self.full_len()) as u64 {
             let t = if i % 2 == 0 { (i / 2) as f64 * self.key.dt } else { ((i / 2) as f64 + 0.5) * self.key.dt };
-            self.reference.push(self.key.reference.sample(t));
-            let b = self.key.disturbance.at(t);
-            self.tau_base.push([b.x, b.y, b.z]);
+            self.samples.push(Exo { reference: self.key.reference.sample(t), tau_do: self.key.disturbance.at(t) });
         }
     }
 
     /// Samples held: `2k + 1` once the first `k` steps are in.
     pub fn len(&self) -> usize {
-        self.reference.len()
+        self.samples.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.reference.is_empty()
+        self.samples.is_empty()
     }
 
     /// Whether `s` has this table's reference, disturbance shape (any scale) and grid.
@@ -105,9 +104,9 @@ impl ExoTable {
         self.key == Key::of(s)
     }
 
-    fn get(&self, i: usize, scale: f64) -> Exo {
-        let b = self.tau_base[i];
-        Exo { reference: self.reference[i], tau_do: [scale * b[0], scale * b[1], scale * b[2]].into() }
+    /// Steps `k..k + n` as pairs: samples `2k + 1 ..= 2(k + n)`, which must be in.
+    fn pairs(&self, k: u64, n: u64) -> &[ExoPair] {
+        self.samples[2 * k as usize + 1..2 * (k + n) as usize + 1].as_chunks::<2>().0
     }
 }
 
@@ -115,6 +114,7 @@ impl ExoTable {
 /// goes, or computed chunk by chunk.
 pub(crate) struct ExoSource {
     reference: Reference,
+    /// Unscaled, as in the tables.
     disturbance: DisturbanceSignal,
     dt: f64,
     mid: bool,
@@ -137,7 +137,7 @@ impl ExoSource {
     pub fn new(s: &Scenario, table: Option<std::sync::Arc<ExoTable>>) -> Self {
         Self {
             reference: s.reference.clone(),
-            disturbance: DisturbanceSignal::new(&s.disturbance),
+            disturbance: DisturbanceSignal::new(&s.disturbance).unscaled(),
             dt: s.integrator.dt,
             mid: s.integrator.method == crate::sim::integrator::Method::Rk4,
             table: table.filter(|t| t.fits(s)).map_or(Table::None, Table::Shared),
@@ -182,35 +182,27 @@ impl ExoSource {
         }
     }
 
+    /// The signals at `t`, the disturbance unscaled.
     pub fn at(&self, t: f64) -> Exo {
         Exo { reference: self.reference.sample(t), tau_do: self.disturbance.at(t) }
     }
 
     /// The pairs of steps `k..k + n` (`n ≤ CHUNK`); the mid-step half is only filled for RK4.
+    /// From a table they are its own samples, else computed into a buffer.
     pub fn chunk(&mut self, k: u64, n: u64) -> &[ExoPair] {
-        self.buf.clear();
-        let dt = self.dt;
         if let Table::Own(tab) = &mut self.table {
             tab.fill_to(2 * (k + n) as usize + 1);
         }
-        let table = match &self.table {
-            Table::None | Table::Parked(_) => None,
-            Table::Shared(t) => Some(&**t),
-            Table::Own(t) => Some(&**t),
-        };
+        match &self.table {
+            Table::Shared(t) => return t.pairs(k, n),
+            Table::Own(t) => return t.pairs(k, n),
+            Table::None | Table::Parked(_) => {}
+        }
+        self.buf.clear();
         for j in k..k + n {
-            let pair = match table {
-                Some(tab) => {
-                    let s = self.disturbance.scale();
-                    [tab.get(2 * j as usize + 1, s), tab.get(2 * j as usize + 2, s)]
-                }
-                None => {
-                    let end = self.at((j + 1) as f64 * dt);
-                    let mid = if self.mid { self.at((j as f64 + 0.5) * dt) } else { end };
-                    [mid, end]
-                }
-            };
-            self.buf.push(pair);
+            let end = self.at((j + 1) as f64 * self.dt);
+            let mid = if self.mid { self.at((j as f64 + 0.5) * self.dt) } else { end };
+            self.buf.push([mid, end]);
         }
         &self.buf
     }

@@ -90,8 +90,9 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
         record: bool,
     ) -> Result<Self, TryReserveError> {
         let plant = Plant { nominal: Nominal::new(&s.plant.nominal), mu: s.plant.model_error };
-        let sys = ClosedLoop::new(plant, observer, controller);
-        let exo0 = Exo { reference: s.reference.sample(0.0), tau_do: DisturbanceSignal::new(&s.disturbance).at(0.0) };
+        let disturbance = DisturbanceSignal::new(&s.disturbance);
+        let sys = ClosedLoop { disturbance_scale: disturbance.scale(), ..ClosedLoop::new(plant, observer, controller) };
+        let exo0 = Exo { reference: s.reference.sample(0.0), tau_do: disturbance.unscaled().at(0.0) };
         let x = sys.initial_state(&V3::from(s.initial.eta), &V3::from(s.initial.nu), &exo0);
         let has_estimate = sys.observer.has_estimate();
         let head = LoopHead {
