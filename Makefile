@@ -63,12 +63,13 @@ bench-wasm: wasm-node wasm-web
 	python3 scripts/wasm.py --sizes
 
 # The default robustness map (docs/default-map.json) on all cores: natively (wall and CPU
-# time), then in the page (headless Chromium) beside the native CLI, with the page/native
-# ratio against issue 10's goal and a byte-for-byte check of the two CSVs.
+# time), then in the page (headless Chromium) beside the native CLI, three rounds each in
+# turn, with the median page/native ratio against issue 10's goal and a byte-for-byte check
+# of the two CSVs.
 bench-map: site
 	$(CARGO) bench --bench sweep
 	$(CARGO) build --release
-	node tests/browser/robustness-perf.mjs --native
+	node tests/browser/robustness-perf.mjs --native --rounds 3
 
 # Builds the wasm module from two copies of the repository at different paths and compares
 # their sha256 (two full wasm builds: several minutes).
