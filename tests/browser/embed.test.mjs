@@ -11,6 +11,8 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { execFileSync } from 'node:child_process';
+import { gzipSync } from 'node:zlib';
+import { BUDGET_GZIP } from '../../www/build/single-file.mjs';
 import { DIST, HOST_PAGE, NATIVE, PALETTE, canvasInk, downloadOf, launch, openPage, requirePrerequisites, runNative, startHost, startSite, waitFinished } from './helpers.mjs';
 
 let site, host, browser, fileHost;
@@ -31,6 +33,13 @@ after(async () => {
   await host?.close();
   await site?.close();
   if (fileHost) rmSync(fileHost, { recursive: true, force: true });
+});
+
+// The build prints the single file's size against its budget; this makes going over it fail,
+// measured the same way (zlib level 9 of the whole file, as a host's gzip would send it).
+test('rov-sim.html stays within its gzip budget (300 KiB)', () => {
+  const gz = gzipSync(readFileSync(SINGLE), { level: 9 }).length;
+  assert.ok(gz <= BUDGET_GZIP, `rov-sim.html is ${gz} bytes gzipped, over the ${BUDGET_GZIP}-byte budget`);
 });
 
 const VARIANTS = {
