@@ -43,8 +43,14 @@ def instructions(cmd):
     return int(m.group(1).replace(",", ""))
 
 
-def per_point(count):
-    extra = len(range(0, 441, SHARDS[0])) - len(range(0, 441, SHARDS[1]))
+def grid_size(pkg):
+    """The spec's number of grid points, as the core counts them."""
+    js = "const rov = require(process.argv[1]); console.log(new rov.Sweep(JSON.parse(require('fs').readFileSync(process.argv[2], 'utf8'))).size);"
+    return int(subprocess.run(["node", "-e", js, pkg, SPEC], check=True, capture_output=True, text=True).stdout)
+
+
+def per_point(count, size):
+    extra = len(range(0, size, SHARDS[0])) - len(range(0, size, SHARDS[1]))
     return (count(SHARDS[0]) - count(SHARDS[1])) / extra
 
 
@@ -71,7 +77,8 @@ def main():
         def node(n):
             return instructions(["node", "--no-liftoff", "-e", NODE_RUN, pkg, SPEC, str(n)])
 
-        a, b = per_point(native), per_point(node)
+        size = grid_size(pkg)
+        a, b = per_point(native, size), per_point(node, size)
     print(f"x86 instructions per default-map point (3 loops x 1e5 RK4 steps), callgrind; {cli}, {pkg}")
     print(f"native rov-sim sweep:   {a / 1e6:9.1f} M")
     print(f"wasm in Node (TurboFan): {b / 1e6:8.1f} M")

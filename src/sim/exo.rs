@@ -9,8 +9,8 @@
 //! run. Every [`Exo`] here holds the disturbance **unscaled**: each loop multiplies it by the
 //! scale `a` as it evaluates ([`ClosedLoop`](super::closed_loop::ClosedLoop)), the same product
 //! `a · Σ` that [`DisturbanceSignal::at`] computes, so a sweep over `disturbance.scale` still
-//! gets the same bits as single runs. So a loop steps straight through a table's samples, which
-//! are laid out as the pairs it takes: nothing is copied per step. Times are `k·dt` and
+//! gets the same bits as single runs. That lets a loop step straight through a table's
+//! samples, laid out as the pairs it takes: nothing is copied per step. Times are `k·dt` and
 //! `(k + 0.5)·dt`, never accumulated.
 //!
 //! A table can also be filled by the run that uses it, chunk by chunk, and handed to the
