@@ -10,7 +10,8 @@ Each side runs grid points of docs/default-map.json (three loops of 10^5 RK4 ste
 points of shard 0/49 (9 points) and of shard 0/147 (3 of those 9), through `rov-sim sweep
 --shard` natively and the same indices through the package's `Sweep.runPoint` in Node
 (`--no-liftoff`: straight to V8's optimising tier). The difference of the two counts is six
-whole points, without start-up, spec checks or compilation. Takes about 4 minutes.
+whole points, without start-up, spec checks or compilation. Takes about 2½ minutes (2-core
+AMD EPYC).
 """
 import re
 import subprocess
