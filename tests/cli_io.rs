@@ -38,9 +38,10 @@ fn a_full_disk_on_stdout_is_an_io_error_not_a_panic() {
 
 #[test]
 fn dev_urandom_as_a_config_stops_at_the_size_cap() {
+    let dir = tmpdir("urandom");
     let mut child = bin_limited(ADDRESS_SPACE)
         .args(["run", "--config", "/dev/urandom", "--out"])
-        .arg(tmpdir("urandom").join("o"))
+        .arg(dir.join("o"))
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();

@@ -34,7 +34,7 @@ fn sweep(spec: &Path, out: &Path, shard: &str) {
 }
 
 struct Setup {
-    dir: PathBuf,
+    dir: TmpDir,
     spec: PathBuf,
     shards: Vec<PathBuf>,
 }

@@ -18,7 +18,7 @@ fn repo() -> PathBuf {
 }
 
 /// A small spec (12 points, 3 loops of 50 steps) and its unsharded CSV.
-fn setup(name: &str) -> (PathBuf, PathBuf, Vec<u8>) {
+fn setup(name: &str) -> (TmpDir, PathBuf, Vec<u8>) {
     let dir = tmpdir(name);
     let mut base = Scenario::paper_case(2);
     base.integrator.dt = 0.01;
