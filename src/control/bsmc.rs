@@ -162,7 +162,7 @@ mod tests {
         for k in 0..60_000u64 {
             let t = k as f64 * h;
             let (v, v_dot) = virt(&x, t);
-            let (k1, _) = sys.eval(&exo(t), &x, None);
+            let k1 = sys.derivative(&exo(t), &x, None);
             let (mid, end) = (exo((k as f64 + 0.5) * h), exo((k + 1) as f64 * h));
             let x1 = rk4(&x, &k1, h, |st, xs| sys.derivative(if st == Stage::Mid { &mid } else { &end }, xs, None));
             if let (Some(v_minus), 0) = (v_prev, k % 500) {

@@ -28,9 +28,10 @@ pub struct Exo {
     pub tau_do: V3,
 }
 
-/// Everything worth recording at one evaluation.
+/// Everything worth recording at one evaluation. The controller's signals are borrowed from
+/// where its evaluation left them ([`ClosedLoop::eval_with`]).
 #[derive(Clone, Copy, Debug)]
-pub struct StageOut {
+pub struct StageOut<'a> {
     /// Control applied to the plant (the held value under a sampled controller).
     pub tau: V3,
     /// Control the law computes from this state.
@@ -38,7 +39,7 @@ pub struct StageOut {
     /// True total disturbance `τ_d = (τ_do − μτ)/(1 + μ)` (eq 4).
     pub tau_d: V3,
     pub tau_d_hat: V3,
-    pub signals: [V3; 4],
+    pub signals: &'a [V3; 4],
 }
 
 #[inline(always)]
@@ -122,13 +123,18 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
         }
     }
 
+    /// The observer's and the controller's blocks of `x`. The entries past a block's `DIM` are
+    /// NaN: never read (a block that did would show at once), and, not being zero, filled by
+    /// plain stores, where zeros became a `memory.fill` per evaluation in wasm, a call into
+    /// V8's `memset` (1.4 % of a map point's instructions in Node).
     #[inline(always)]
     fn blocks(x: &StateVec<N>) -> ([V3; 2], [V3; 4]) {
-        let mut obs = [V3::zeros(); 2];
+        const UNUSED: V3 = V3::new(f64::NAN, f64::NAN, f64::NAN);
+        let mut obs = [UNUSED; 2];
         for (k, v) in obs.iter_mut().enumerate().take(O::DIM / 3) {
             *v = v3(x, OBS + 3 * k);
         }
-        let mut ctrl = [V3::zeros(); 4];
+        let mut ctrl = [UNUSED; 4];
         for (k, v) in ctrl.iter_mut().enumerate().take(C::DIM / 3) {
             *v = v3(x, Self::CTRL + 3 * k);
         }
@@ -149,25 +155,27 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
         x
     }
 
-    /// `x'` and the recorded signals. `held` is the sampled controller's output, if any.
-    #[inline(always)]
-    pub fn eval(&self, exo: &Exo, x: &StateVec<N>, held: Option<&V3>) -> (StateVec<N>, StageOut) {
-        let mut dx = StateVec::<N>::zeros();
-        let out = self.eval_into(exo, x, held, &mut dx);
-        (dx, out)
-    }
-
     /// `x'` alone, for the later RK4 stages.
     #[inline(always)]
     pub fn derivative(&self, exo: &Exo, x: &StateVec<N>, held: Option<&V3>) -> StateVec<N> {
         let mut dx = StateVec::<N>::zeros();
-        self.eval_into(exo, x, held, &mut dx);
+        self.eval_with(exo, x, held, &mut dx, |_| ());
         dx
     }
 
-    /// Writes `x'` into `dx` (every component) and returns the recorded signals.
+    /// Writes `x'` into `dx` (every component) and hands `then` what is recorded. A callback
+    /// and not a return value, so that the controller's signals are read where its evaluation
+    /// left them: returning them moved 96 bytes per step, in wasm a `memory.copy`, a call into
+    /// V8's `memmove` (1.7 % of a map point's instructions in Node).
     #[inline(always)]
-    pub fn eval_into(&self, exo: &Exo, x: &StateVec<N>, held: Option<&V3>, dx: &mut StateVec<N>) -> StageOut {
+    pub fn eval_with<R>(
+        &self,
+        exo: &Exo,
+        x: &StateVec<N>,
+        held: Option<&V3>,
+        dx: &mut StateVec<N>,
+        then: impl FnOnce(&StageOut) -> R,
+    ) -> R {
         let c = self.ctx(exo, x);
         let (obs, ctrl) = Self::blocks(x);
         let tau_d_hat = self.observer.estimate(&obs, &c.nu);
@@ -183,12 +191,12 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
         for (k, v) in out.dx.iter().enumerate().take(C::DIM / 3) {
             put(dx, Self::CTRL + 3 * k, v);
         }
-        StageOut {
+        then(&StageOut {
             tau,
             tau_law: out.tau,
             tau_d: self.plant.total_disturbance(&tau, &tau_do),
             tau_d_hat,
-            signals: out.signals,
-        }
+            signals: &out.signals,
+        })
     }
 }

@@ -68,7 +68,12 @@ struct Run<O, C, const N: usize> {
     dt: f64,
     n_steps: u64,
     k: u64,
-    x: StateVec<N>,
+    /// The state `x_k` is `xs[cur]`. A step writes `x_{k+1}` into the other buffer and flips
+    /// `cur` only if it did not diverge, so a diverged run keeps `x_k` and no step copies the
+    /// state: `x = x1` was a 192-byte `memory.copy` per step in wasm, a call into V8's
+    /// `memmove` (2.9 % of a map point's instructions in Node).
+    xs: [StateVec<N>; 2],
+    cur: usize,
     control_every: Option<u64>,
     held: Option<V3>,
     /// `x'` at `(t_k, x_k)`, already recorded: the next step's first RK4 stage.
@@ -111,7 +116,8 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
             dt: s.integrator.dt,
             n_steps,
             k: 0,
-            x,
+            xs: [x, x],
+            cur: 0,
             control_every: s.integrator.control_every(),
             held: None,
             k1: StateVec::<N>::zeros(),
@@ -150,41 +156,43 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
             Some(m) if !k.is_multiple_of(m) => self.held,
             _ => None,
         };
-        let out = self.sys.eval_into(exo, &self.x, held.as_ref(), &mut self.k1);
-        if self.control_every.is_some() && held.is_none() {
-            self.held = Some(out.tau_law);
-        }
-        if let Some(i) = (0..3).find(|&i| !out.tau[i].is_finite() || !out.tau_d_hat[i].is_finite()) {
-            let what = if out.tau[i].is_finite() { "estimate τ̂_d" } else { "control τ" };
-            self.status = Status::Diverged { t, cause: format!("{what} is not finite in {}", crate::DOF[i]) };
-            return false;
-        }
-        let eta = closed_loop::eta(&self.x);
-        let nu = closed_loop::nu(&self.x);
-        let eta_e = eta - exo.reference.eta;
-        self.metrics.push(k, t, &eta_e, &out.tau, &(out.tau_d - out.tau_d_hat));
-        if let Some(rec) = &mut self.recorder {
-            if rec.keeps(k, self.n_steps) {
-                let mut row = [0.0; 40];
-                row[0] = t;
-                let mut at = 1;
-                let mut put = |v: &V3| {
-                    row[at..at + 3].copy_from_slice(v.as_slice());
-                    at += 3;
-                };
-                for v in [&eta, &nu, &exo.reference.eta, &eta_e, &out.tau, &out.tau_d] {
-                    put(v);
-                }
-                if self.sys.observer.has_estimate() {
-                    put(&out.tau_d_hat);
-                }
-                for v in out.signals.iter().take(self.sys.controller.signal_names().len()) {
-                    put(v);
-                }
-                rec.push(&row[..at]);
+        let x = &self.xs[self.cur];
+        self.sys.eval_with(exo, x, held.as_ref(), &mut self.k1, |out| {
+            if self.control_every.is_some() && held.is_none() {
+                self.held = Some(out.tau_law);
             }
-        }
-        true
+            if let Some(i) = (0..3).find(|&i| !out.tau[i].is_finite() || !out.tau_d_hat[i].is_finite()) {
+                let what = if out.tau[i].is_finite() { "estimate τ̂_d" } else { "control τ" };
+                self.status = Status::Diverged { t, cause: format!("{what} is not finite in {}", crate::DOF[i]) };
+                return false;
+            }
+            let eta = closed_loop::eta(x);
+            let nu = closed_loop::nu(x);
+            let eta_e = eta - exo.reference.eta;
+            self.metrics.push(k, t, &eta_e, &out.tau, &(out.tau_d - out.tau_d_hat));
+            if let Some(rec) = &mut self.recorder {
+                if rec.keeps(k, self.n_steps) {
+                    let mut row = [0.0; 40];
+                    row[0] = t;
+                    let mut at = 1;
+                    let mut put = |v: &V3| {
+                        row[at..at + 3].copy_from_slice(v.as_slice());
+                        at += 3;
+                    };
+                    for v in [&eta, &nu, &exo.reference.eta, &eta_e, &out.tau, &out.tau_d] {
+                        put(v);
+                    }
+                    if self.sys.observer.has_estimate() {
+                        put(&out.tau_d_hat);
+                    }
+                    for v in out.signals.iter().take(self.sys.controller.signal_names().len()) {
+                        put(v);
+                    }
+                    rec.push(&row[..at]);
+                }
+            }
+            true
+        })
     }
 
     /// Why `x` (at `exo`'s time) counts as diverged, if it does.
@@ -222,21 +230,23 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
         let held = self.held;
         let dt = self.dt;
         let t1 = (k + 1) as f64 * dt;
-        let x1 = match self.method {
+        let [a, b] = &mut self.xs;
+        let (x, next) = if self.cur == 0 { (&*a, b) } else { (&*b, a) };
+        *next = match self.method {
             Method::Rk4 => {
                 let sys = &self.sys;
-                rk4(&self.x, &self.k1, dt, |stage, xs| {
+                rk4(x, &self.k1, dt, |stage, xs| {
                     let e = if stage == Stage::Mid { mid } else { end };
                     sys.derivative(e, xs, held.as_ref())
                 })
             }
-            Method::Euler => euler(&self.x, &self.k1, dt),
+            Method::Euler => euler(x, &self.k1, dt),
         };
-        if let Some(cause) = self.divergence(&x1, end) {
+        if let Some(cause) = self.divergence(&self.xs[1 - self.cur], end) {
             self.status = Status::Diverged { t: t1, cause };
             return;
         }
-        self.x = x1;
+        self.cur = 1 - self.cur;
         self.k = k + 1;
         if self.observe(self.k, end) && self.k == self.n_steps {
             self.status = Status::Finished;
@@ -286,7 +296,7 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> LoopRun for Run<O
     }
 
     fn state(&self) -> Vec<f64> {
-        self.x.as_slice().to_vec()
+        self.xs[self.cur].as_slice().to_vec()
     }
 }
 
