@@ -1,5 +1,6 @@
 // Benchmark of the wasm build beside the native one: ns per RK4 step for each of the paper's
-// three loops (case 1, 1e5 steps, metrics only, best of N), and the .wasm sizes.
+// three loops (case 1, 1e5 steps, metrics only, best of N after one untimed run), and the
+// .wasm sizes.
 //   node tests/node/bench.mjs [reps]              (make bench-wasm)
 //   node tests/node/bench.mjs [reps] --wasm-json  (wasm only, one JSON line; scripts/bench.py)
 import { execFileSync } from 'node:child_process';
@@ -18,6 +19,13 @@ function wasmNsPerStep() {
   for (const l of base.loops) {
     const s = structuredClone(base);
     s.loops = [l];
+    // One untimed run first: V8 starts a module's functions in its baseline compiler and
+    // optimises them in the background during the first run, which would otherwise be in the
+    // figure of a fresh process's only run (--wasm-json): best of four fresh processes each
+    // way, 900, 588 and 542 ns per step without it, 779, 540 and 517 with it.
+    const warm = rov.Simulation.metricsOnly(s);
+    warm.run();
+    warm.free();
     let best = Infinity;
     for (let i = 0; i < reps; i++) {
       const sim = rov.Simulation.metricsOnly(s);
