@@ -11,12 +11,12 @@
 //! with the paper's comparators (high-gain observer, traditional backstepping SMC), in one
 //! deterministic core that runs natively and in WebAssembly.
 //!
-//! Modules, from the ground up: [`model`] (eq 1–4), [`reference`] (eq 28), [`disturbance`]
+//! Modules, from the ground up: [`model`] (eq 1–4), [`reference`](mod@reference) (eq 28), [`disturbance`]
 //! (eq 29), [`observer`] (eq 5–7, 30), [`control`] (eq 14–24, 31), [`sim`] (closed loop,
 //! integrators, recorder, step/run API), [`metrics`], [`config`] and [`validate`] (scenarios and
 //! presets), [`input`] (bounded reading of files and JSON), [`claims`] (the paper's five
 //! claims, checked), [`config_path`] (naming parameters), [`sweep`] (parameter maps, shards,
-//! merge), [`tune`] (equal-effort gain tuning), [`report`] (text and file output), [`output`]
+//! merge), `tune` (equal-effort gain tuning, feature "tune"), [`report`] (text and file output), [`output`]
 //! (atomic, exclusive result files).
 
 // Per-DOF loops index several parallel arrays (gains, units, names) by the same i.

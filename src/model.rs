@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 pub type V3 = Vector3<f64>;
 
 /// Hydrodynamic parameters of the nominal model. The defaults are the paper's (section 3,
-/// from its reference [16]); every matrix is diagonal, so each is stored as its diagonal.
+/// from its cited reference 16); every matrix is diagonal, so each is stored as its diagonal.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "wasm", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]

@@ -251,7 +251,7 @@ impl Sweep {
     ///
     /// Each axis value is validated once, with the other axis at its first value: every
     /// field's check depends on that field alone except those under
-    /// [`COMBINED_CHECKS`](crate::validate::COMBINED_CHECKS), so when at most one axis touches
+    /// [`COMBINED_CHECKS`], so when at most one axis touches
     /// those, a point is valid exactly when each of its axis values is. When both axes touch
     /// them (e.g. `dt` against `t_end`), each axis value's fields are still checked once and
     /// each point only the integrator's combined checks (see `validate_combined`). Points run metrics-only, so

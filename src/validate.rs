@@ -348,7 +348,7 @@ fn integrator_combined(c: &mut Check, ig: &IntegratorConfig) -> Option<u64> {
     steps
 }
 
-/// The messages of [`integrator_combined`] for `ig` (with `dt > 0` and `t_end > 0`).
+/// The messages of `integrator_combined` (the integrator checks that combine fields) for `ig` (with `dt > 0` and `t_end > 0`).
 pub fn integrator_combined_errors(ig: &IntegratorConfig) -> Vec<ConfigError> {
     let mut errors = Vec::new();
     integrator_combined(&mut Check { errors: &mut errors }, ig);

@@ -12,7 +12,7 @@
 //! object) or a trap (a Rust panic or a failed allocation, which abort) skips the epilogues
 //! that restore the module's shadow-stack pointer: after a few hundred, every later call fails
 //! with "memory access out of bounds". So nothing here lets either happen:
-//! * JS values are read only by JavaScript: [`to_json`] has them serialised on the JS side
+//! * JS values are read only by JavaScript: `to_json` has them serialised on the JS side
 //!   (`JSON.stringify` with a replacer that enforces [`MAX_JSON_BYTES`], [`MAX_DEPTH`] and
 //!   [`MAX_LENGTH`] *before* anything reaches Rust, and keeps NaN and ±Infinity refusable by
 //!   name) and parsed back into a plain copy, through an import marked `catch`; Rust reads

@@ -5,7 +5,7 @@
 //! evaluation at `(t_k, x_k)`, so the signals recorded and measured at step `k` come from it at
 //! no extra cost; the reference and the disturbance are evaluated once per time point for all
 //! loops (see [`super::exo`]): once for the two mid-step stages, and the end-of-step values
-//! are reused by the next step. The loops advance chunk by chunk, [`CHUNK`] steps at a time. Time is `t_k = k·dt`, never
+//! are reused by the next step. The loops advance chunk by chunk, `CHUNK` (256) steps at a time. Time is `t_k = k·dt`, never
 //! accumulated, and every transcendental function comes from [`crate::fmath`] (or `libm`), plain `f64` arithmetic: the same scenario gives
 //! the same bits on every platform, natively and in wasm.
 
