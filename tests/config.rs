@@ -273,6 +273,15 @@ fn large_step_warns_then_diverges_cleanly() {
     let m = sim.metrics();
     assert!(matches!(m[0].status, Status::Diverged { .. }));
     assert!(m[0].max_abs_error_ss.is_none(), "the steady-state window was never reached");
+    // The state kept is the last one reached, x_k, bit for bit that of a run stopped there,
+    // not the step that diverged.
+    let (k, kept) = (sim.loops()[0].steps_done(), sim.loops()[0].state());
+    assert!(kept.iter().all(|v| v.is_finite()), "{kept:?}");
+    let mut again = Simulation::new(sim.scenario().clone()).unwrap();
+    again.step(k);
+    assert_eq!(again.loops()[0].steps_done(), k);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&again.loops()[0].state()), bits(&kept));
 
     // At 2 ms the same loop runs; well above, it must not.
     for (dt, ok) in [(0.002, true), (0.01, false)] {
