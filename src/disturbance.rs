@@ -3,9 +3,11 @@
 //! The paper's eq 29 is a bias plus two sinusoids per DOF, scaled by `a` (case 1: a = 1,
 //! case 2: a = 2). It is one instance of the general sum of sinusoids below.
 
+use crate::fmath::Lane;
 use crate::model::V3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use wide::f64x2;
 
 /// An external disturbance. `"type"` selects the kind.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -171,19 +173,28 @@ impl DisturbanceSignal {
 
     /// `τ_do(t)`.
     pub fn at(&self, t: f64) -> V3 {
-        let dof = |d: &DofSignal| {
-            let mut sum = d.bias;
+        V3::from(self.eval(t))
+    }
+
+    /// `[τ_do(t0), τ_do(t1)]`, bit for bit `[at(t0), at(t1)]`: both instants' sinusoids in
+    /// two lanes (`fmath::sincos_x2`), which costs about what one instant does alone.
+    pub fn at_x2(&self, t: [f64; 2]) -> [V3; 2] {
+        let v = self.eval(f64x2::new(t)).map(f64x2::to_array);
+        [0, 1].map(|i| V3::new(v[0][i], v[1][i], v[2][i]))
+    }
+
+    /// `scale · (bias + Σ amplitude · f(frequency · t + phase))` per DOF, the same operations
+    /// at one instant (`f64`) or two (`f64x2`).
+    #[inline(always)]
+    fn eval<L: Lane>(&self, t: L) -> [L; 3] {
+        self.dofs.each_ref().map(|d| {
+            let mut sum = L::splat(d.bias);
             for s in &d.terms {
-                let arg = s.frequency * t + s.phase;
-                let w = match s.wave {
-                    Wave::Sin => crate::fmath::sin(arg),
-                    Wave::Cos => crate::fmath::cos(arg),
-                };
-                sum += s.amplitude * w;
+                let arg = L::splat(s.frequency) * t + L::splat(s.phase);
+                sum = sum + L::splat(s.amplitude) * arg.lane_sin_or_cos(s.wave == Wave::Cos);
             }
-            self.scale * sum
-        };
-        V3::new(dof(&self.dofs[0]), dof(&self.dofs[1]), dof(&self.dofs[2]))
+            L::splat(self.scale) * sum
+        })
     }
 
     /// The highest angular frequency present (rad/s).
@@ -211,6 +222,39 @@ mod tests {
             assert_eq!(d.at(t), expect);
         }
         assert_eq!(d.max_frequency(), 0.7);
+    }
+
+    #[test]
+    fn two_instants_at_once_give_the_same_bits_as_one_at_a_time() {
+        // Every kind, and sinusoids whose arguments cross every path of the reduction: zero
+        // and negative frequencies, phases within π/4 of zero, arguments past 2^20·π/2.
+        let wave = |amplitude, frequency, phase, wave| Sinusoid { amplitude, frequency, phase, wave };
+        let odd = Disturbance::Sinusoids(SinusoidsDisturbance {
+            scale: -0.7,
+            dofs: [
+                DofSignal { bias: 0.1, terms: vec![wave(1.0, 0.0, 0.3, Wave::Cos), wave(2.0, 3e4, 0.0, Wave::Sin)] },
+                DofSignal { bias: 0.0, terms: vec![wave(0.5, -1.3, -0.2, Wave::Sin), wave(0.25, 7.0, 1.0, Wave::Cos)] },
+                DofSignal { bias: -2.0, terms: vec![] },
+            ],
+        });
+        let kinds = [
+            Disturbance::paper(2.0),
+            odd,
+            Disturbance::Constant(ConstantDisturbance { value: [1.0, -2.0, 0.5] }),
+            Disturbance::Zero {},
+        ];
+        for kind in kinds {
+            let d = DisturbanceSignal::new(&kind);
+            let bits = |v: V3| v.map(f64::to_bits);
+            for k in 0..20_000 {
+                let t = 0.0137 * k as f64;
+                // A step's two instants, and two far apart.
+                for pair in [[t, t + 5e-4], [t, 250.0 - 1.3 * t]] {
+                    let got = d.at_x2(pair);
+                    assert_eq!(got.map(bits), pair.map(|t| bits(d.at(t))), "{kind:?} at {pair:?}");
+                }
+            }
+        }
     }
 
     #[test]

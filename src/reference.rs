@@ -6,6 +6,7 @@
 //! wrapped), so `ψ_e = ψ − ψ_d` is meaningful over many laps.
 
 use crate::model::V3;
+use wide::f64x2;
 use serde::{Deserialize, Serialize};
 
 /// A reference trajectory. `"type"` selects the shape.
@@ -52,6 +53,20 @@ pub struct Circle {
     pub rate: f64,
     /// Heading minus polar angle (rad).
     pub heading_offset: f64,
+}
+
+impl Circle {
+    /// The sample at polar angle `theta = ω t`, given `sin theta` and `cos theta`.
+    #[inline(always)]
+    fn at(&self, theta: f64, s: f64, c: f64) -> RefSample {
+        let Circle { center, radius, rate, heading_offset } = *self;
+        let w2 = rate * rate;
+        RefSample {
+            eta: V3::new(center[0] + radius * c, center[1] + radius * s, theta + heading_offset),
+            eta_dot: V3::new(-radius * rate * s, radius * rate * c, rate),
+            eta_ddot: V3::new(-radius * w2 * c, -radius * w2 * s, 0.0),
+        }
+    }
 }
 
 /// A straight line at constant velocity: `(x, y) = start + velocity · t`; the heading is the
@@ -106,17 +121,26 @@ impl Reference {
         })
     }
 
+    /// `[sample(t0), sample(t1)]`, bit for bit: a circle's sine and cosine at both instants
+    /// in two lanes (`fmath::sincos_x2`).
+    pub fn sample_x2(&self, t: [f64; 2]) -> [RefSample; 2] {
+        match self {
+            Reference::Circle(c) => {
+                let theta = f64x2::splat(c.rate) * f64x2::new(t);
+                let (s, co) = crate::fmath::sincos_x2(theta);
+                let (theta, s, co) = (theta.to_array(), s.to_array(), co.to_array());
+                [0, 1].map(|i| c.at(theta[i], s[i], co[i]))
+            }
+            _ => t.map(|t| self.sample(t)),
+        }
+    }
+
     pub fn sample(&self, t: f64) -> RefSample {
         match *self {
-            Reference::Circle(Circle { center, radius, rate, heading_offset }) => {
-                let theta = rate * t;
-                let (s, c) = crate::fmath::sincos(theta);
-                let w2 = rate * rate;
-                RefSample {
-                    eta: V3::new(center[0] + radius * c, center[1] + radius * s, theta + heading_offset),
-                    eta_dot: V3::new(-radius * rate * s, radius * rate * c, rate),
-                    eta_ddot: V3::new(-radius * w2 * c, -radius * w2 * s, 0.0),
-                }
+            Reference::Circle(ref c) => {
+                let theta = c.rate * t;
+                let (s, co) = crate::fmath::sincos(theta);
+                c.at(theta, s, co)
             }
             Reference::Line(Line { start, velocity, heading_offset }) => {
                 let heading = if velocity == [0.0, 0.0] { 0.0 } else { libm::atan2(velocity[1], velocity[0]) };
@@ -128,8 +152,8 @@ impl Reference {
             }
             Reference::FigureEight(FigureEight { center, amplitude: [ax, ay], rate: w, heading_offset }) => {
                 let theta = w * t;
-                let (s1, c1) = crate::fmath::sincos(theta);
-                let (s2, c2) = crate::fmath::sincos(2.0 * theta);
+                let (s, c) = crate::fmath::sincos_x2(f64x2::new([theta, 2.0 * theta]));
+                let ([s1, s2], [c1, c2]) = (s.to_array(), c.to_array());
                 let (xd, yd) = (ax * w * c1, 2.0 * ay * w * c2);
                 let (xdd, ydd) = (-ax * w * w * s1, -4.0 * ay * w * w * s2);
                 let (xddd, yddd) = (-ax * w * w * w * c1, -8.0 * ay * w * w * w * c2);
@@ -188,6 +212,19 @@ mod tests {
                 heading_offset: 0.0,
             }),
         ]
+    }
+
+    #[test]
+    fn two_instants_at_once_give_the_same_bits_as_one_at_a_time() {
+        let bits = |r: RefSample| [r.eta, r.eta_dot, r.eta_ddot].map(|v| v.map(f64::to_bits));
+        for r in shapes() {
+            for k in 0..20_000 {
+                let t = 0.0137 * k as f64;
+                for pair in [[t, t + 5e-4], [t, 250.0 - 1.3 * t]] {
+                    assert_eq!(r.sample_x2(pair).map(bits), pair.map(|t| bits(r.sample(t))), "{r:?} at {pair:?}");
+                }
+            }
+        }
     }
 
     #[test]

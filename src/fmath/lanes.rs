@@ -1,4 +1,5 @@
-//! Two-lane [`exp`](super::exp), [`ln`](super::ln) and [`tanh`](super::tanh) on
+//! Two-lane [`exp`](super::exp), [`ln`](super::ln) and [`tanh`](super::tanh) (and, in
+//! `trig.rs`, [`sincos`](super::sincos)) on
 //! [`wide::f64x2`]: SSE2 natively, `simd128` in the wasm build, plain arrays elsewhere.
 //!
 //! Each lane gives **the same bits** as the scalar function: the floating-point steps are the
@@ -21,8 +22,13 @@ use wide::f64x2;
 
 /// A number type the elementary functions' arithmetic is written over: `f64`, or `f64x2`
 /// whose every operation is the `f64` one lane by lane.
+/// Its [`lane_sin_or_cos`](Lane::lane_sin_or_cos) is this module's `sin` or `cos`, lane by
+/// lane, so that code over time — the disturbance's sinusoids — is written once for one
+/// instant or two.
 pub trait Lane: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
     fn splat(x: f64) -> Self;
+    /// [`cos`](super::cos) if `cosine`, else [`sin`](super::sin), of each lane.
+    fn lane_sin_or_cos(self, cosine: bool) -> Self;
 }
 
 impl Lane for f64 {
@@ -30,12 +36,20 @@ impl Lane for f64 {
     fn splat(x: f64) -> Self {
         x
     }
+    #[inline(always)]
+    fn lane_sin_or_cos(self, cosine: bool) -> Self {
+        if cosine { super::cos(self) } else { super::sin(self) }
+    }
 }
 
 impl Lane for f64x2 {
     #[inline(always)]
     fn splat(x: f64) -> Self {
         f64x2::splat(x)
+    }
+    #[inline(always)]
+    fn lane_sin_or_cos(self, cosine: bool) -> Self {
+        super::sin_or_cos_x2(self, cosine)
     }
 }
 

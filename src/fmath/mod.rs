@@ -23,6 +23,8 @@
 //! * [`sincos`], [`sin`], [`cos`]: `libm`'s own argument reduction (fdlibm `rem_pio2`, small
 //!   and medium cases) and kernels, inlined, computing the reduction once for both values;
 //!   the **same bits** as `libm::sin`/`libm::cos` for every input.
+//! * [`sincos_x2`], [`sin_or_cos_x2`]: `sincos`, and `sin` or `cos`, on two lanes, for the
+//!   exogenous signals' sinusoids at two instants; each lane gives the scalar function's bits.
 //!
 //! * [`exp_x2`], [`ln_x2`], [`tanh_x2`]: the same functions on two lanes (`wide::f64x2`), for
 //!   the FTDO's `φ` and the controllers' switching terms; each lane gives the scalar
@@ -37,9 +39,9 @@ mod tables;
 mod lanes;
 mod trig;
 
-use lanes::Lane;
+pub use lanes::Lane;
 pub use lanes::{exp_x2, ln_x2, tanh_x2};
-pub use trig::{cos, sin, sincos};
+pub use trig::{cos, sin, sin_or_cos_x2, sincos, sincos_x2};
 
 use tables::{EXP_HI, EXP_TAIL, LOG_C_HI, LOG_C_LO, LOG_INVC};
 

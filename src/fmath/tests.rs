@@ -314,3 +314,45 @@ fn two_lane_functions_equal_the_scalar_ones_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn two_lane_sin_and_cos_equal_the_scalar_ones_bit_for_bit() {
+    use wide::f64x2;
+    // Every path of the scalar reduction, paired with each other: the kernels alone, the
+    // fixed multiples of π/2 up to 9π/4 (and their high-word exceptions), the medium case
+    // with and without refinement next to multiples of π/2, the libm fallback, tiny, zero,
+    // infinite and NaN arguments.
+    let mut xs: Vec<f64> = samples(-100.0, 100.0, 60_000, 31).collect();
+    xs.extend(samples(-8.0, 8.0, 60_000, 32));
+    xs.extend(samples(-1.0, 1.0, 20_000, 33));
+    xs.extend(samples(-3e6, 3e6, 10_000, 34));
+    for k in -40..=40 {
+        let b = (k as f64 * std::f64::consts::FRAC_PI_4).to_bits();
+        xs.extend((0..8).map(|d| f64::from_bits(b.wrapping_add(d).wrapping_sub(4))));
+    }
+    for ix in [0x3e46a09e_u32, 0x3fe921fb, 0x4002d97c, 0x400f6a7a, 0x4012d97c, 0x4015fdbc, 0x401921fb, 0x401c463b, 0x413921fb] {
+        for hi in [ix - 1, ix, ix + 1] {
+            for lo in [0u32, 0x5444_2d18, u32::MAX] {
+                let v = f64::from_bits((hi as u64) << 32 | lo as u64);
+                xs.extend([v, -v]);
+            }
+        }
+    }
+    xs.extend([0.0, -0.0, 1e-300, 5e-324, 1e-8, 1e300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN]);
+    let n = xs.len();
+    for (j, &x0) in xs.iter().enumerate() {
+        // Beside its neighbour, one far off in the list, and a point a millisecond on (the
+        // pairs the exogenous signals take: two instants of one sinusoid).
+        for x1 in [xs[(j + 1) % n], xs[(j * 7919 + 13) % n], x0 + 1e-3] {
+            let (s, c) = sincos_x2(f64x2::new([x0, x1]));
+            let bits = |v: f64x2| v.to_array().map(f64::to_bits);
+            let want = |x: f64| (sincos(x).0.to_bits(), sincos(x).1.to_bits());
+            let (w0, w1) = (want(x0), want(x1));
+            assert_eq!(bits(s), [w0.0, w1.0], "sin of [{x0:e}, {x1:e}]");
+            assert_eq!(bits(c), [w0.1, w1.1], "cos of [{x0:e}, {x1:e}]");
+            let v = f64x2::new([x0, x1]);
+            assert_eq!(bits(sin_or_cos_x2(v, false)), [w0.0, w1.0], "sin_or_cos_x2([{x0:e}, {x1:e}], false)");
+            assert_eq!(bits(sin_or_cos_x2(v, true)), [w0.1, w1.1], "sin_or_cos_x2([{x0:e}, {x1:e}], true)");
+        }
+    }
+}

@@ -82,10 +82,18 @@ impl ExoTable {
         2 * self.key.n_steps as usize + 1
     }
 
-    /// Computes the samples up to index `len` (exclusive) that are not in yet.
+    /// Computes the samples up to index `len` (exclusive) that are not in yet, two at a time.
     fn fill_to(&mut self, len: usize) {
-        for i in self.samples.len() as u64..len.min(self.full_len()) as u64 {
-            let t = if i % 2 == 0 { (i / 2) as f64 * self.key.dt } else { ((i / 2) as f64 + 0.5) * self.key.dt };
+        let (end, dt) = (len.min(self.full_len()) as u64, self.key.dt);
+        let time = |i: u64| if i % 2 == 0 { (i / 2) as f64 * dt } else { ((i / 2) as f64 + 0.5) * dt };
+        let mut i = self.samples.len() as u64;
+        while i + 1 < end {
+            let pair = signals_x2(&self.key.reference, &self.key.disturbance, [time(i), time(i + 1)]);
+            self.samples.extend(pair);
+            i += 2;
+        }
+        if i < end {
+            let t = time(i);
             self.samples.push(Exo { reference: self.key.reference.sample(t), tau_do: self.key.disturbance.at(t) });
         }
     }
@@ -199,13 +207,34 @@ impl ExoSource {
             Table::None | Table::Parked(_) => {}
         }
         self.buf.clear();
-        for j in k..k + n {
-            let end = self.at((j + 1) as f64 * self.dt);
-            let mid = if self.mid { self.at((j as f64 + 0.5) * self.dt) } else { end };
-            self.buf.push([mid, end]);
+        let dt = self.dt;
+        if self.mid {
+            for j in k..k + n {
+                let pair = signals_x2(&self.reference, &self.disturbance, [(j as f64 + 0.5) * dt, (j + 1) as f64 * dt]);
+                self.buf.push(pair);
+            }
+        } else {
+            // No mid-step samples: two steps' ends at a time.
+            let mut j = k;
+            while j + 1 < k + n {
+                let [a, b] = signals_x2(&self.reference, &self.disturbance, [(j + 1) as f64 * dt, (j + 2) as f64 * dt]);
+                self.buf.extend([[a, a], [b, b]]);
+                j += 2;
+            }
+            if j < k + n {
+                let end = self.at((j + 1) as f64 * dt);
+                self.buf.push([end, end]);
+            }
         }
         &self.buf
     }
+}
+
+/// The signals at two instants, bit for bit two calls of [`ExoSource::at`]: their sines and
+/// cosines in two lanes, for about the cost of one instant alone.
+fn signals_x2(reference: &Reference, disturbance: &DisturbanceSignal, t: [f64; 2]) -> [Exo; 2] {
+    let (r, d) = (reference.sample_x2(t), disturbance.at_x2(t));
+    [Exo { reference: r[0], tau_do: d[0] }, Exo { reference: r[1], tau_do: d[1] }]
 }
 
 #[cfg(test)]
