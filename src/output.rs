@@ -617,11 +617,29 @@ impl StreamFile {
 mod tests {
     use super::*;
 
-    fn tmpdir(name: &str) -> PathBuf {
+    /// A fresh directory for one test, removed when the test passes, kept when it fails.
+    struct TmpDir(PathBuf);
+
+    impl std::ops::Deref for TmpDir {
+        type Target = Path;
+        fn deref(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for TmpDir {
+        fn drop(&mut self) {
+            if !std::thread::panicking() {
+                let _ = fs::remove_dir_all(&self.0);
+            }
+        }
+    }
+
+    fn tmpdir(name: &str) -> TmpDir {
         let d = std::env::temp_dir().join(format!("rov-sim-output-{}-{name}", std::process::id()));
         let _ = fs::remove_dir_all(&d);
         fs::create_dir_all(&d).unwrap();
-        d
+        TmpDir(d)
     }
 
     fn names(dir: &Path) -> Vec<String> {
@@ -647,7 +665,7 @@ mod tests {
         let e = OutputDir::open(&d).err().expect("a second writer is refused");
         assert!(e.is_busy());
         assert_eq!(e.holder_pid(), Some(std::process::id()));
-        assert_eq!(e.path, d);
+        assert_eq!(e.path, *d);
         assert!(e.to_string().contains(&format!("another rov-sim process (PID {})", std::process::id())), "{e}");
         drop(first);
         assert!(!d.join(LOCK_NAME).exists(), "the lock file goes with the lock");

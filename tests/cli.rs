@@ -2,18 +2,15 @@
 
 use rov_sim::config::{self, Scenario};
 use rov_sim::Simulation;
+
+mod common;
+use common::tmpdir;
 use std::process::Command;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rov-sim"))
 }
 
-fn tmpdir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("rov-sim-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 #[test]
 fn preset_prints_the_preset() {
@@ -30,7 +27,7 @@ fn preset_prints_the_preset() {
 
 #[test]
 fn run_writes_csv_that_reads_back_to_the_same_bits() {
-    let dir = tmpdir("run");
+    let dir = tmpdir("cli-run");
     let mut s = Scenario::paper_case(1);
     s.integrator.t_end = 2.0;
     let cfg = dir.join("s.json");
@@ -80,7 +77,7 @@ fn run_writes_csv_that_reads_back_to_the_same_bits() {
 
 #[test]
 fn bad_input_exits_2_with_the_field() {
-    let dir = tmpdir("bad");
+    let dir = tmpdir("cli-bad");
     let cfg = dir.join("bad.json");
     let text = Scenario::paper_case(1).to_json().replace("\"beta1\": 0.7", "\"beta1\": 1.7");
     std::fs::write(&cfg, text).unwrap();
@@ -103,7 +100,7 @@ fn bad_input_exits_2_with_the_field() {
 
 #[test]
 fn diverged_run_exits_3_and_keeps_results() {
-    let dir = tmpdir("div");
+    let dir = tmpdir("cli-div");
     let mut s = Scenario::paper_case(1);
     s.loops.truncate(2);
     s.integrator.dt = 0.01;

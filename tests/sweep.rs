@@ -7,6 +7,9 @@ use rov_sim::{SimOptions, Simulation};
 #[cfg(feature = "cli")]
 use std::process::Command;
 
+#[cfg(feature = "cli")]
+mod common;
+
 fn bits(v: &[Option<f64>]) -> Vec<Option<u64>> {
     v.iter().map(|x| x.map(f64::to_bits)).collect()
 }
@@ -88,8 +91,7 @@ fn bin() -> Command {
 #[cfg(feature = "cli")]
 #[test]
 fn sharded_and_merged_equals_unsharded() {
-    let dir = std::env::temp_dir().join(format!("rov-sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::tmpdir("sweep-shards");
     let mut base = Scenario::paper_case(2);
     base.integrator.dt = 0.002;
     base.integrator.t_end = 3.0;
@@ -136,8 +138,7 @@ fn sharded_and_merged_equals_unsharded() {
 #[cfg(feature = "cli")]
 #[test]
 fn bad_axes_get_config_style_errors() {
-    let dir = std::env::temp_dir().join(format!("rov-sweep-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::tmpdir("sweep-bad-axes");
     for (spec, expected) in [
         (
             r#"{"base": "case1", "axes": [{"path": "plant.mass", "values": {"list": [1]}}]}"#,

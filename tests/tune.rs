@@ -10,16 +10,13 @@ use rov_sim::tune::{self, GainsSet, RunEnd, SearchStop, TuneJob, TuneSpec, Tuner
 use serde_json::{json, Value};
 use std::process::Command;
 
+mod common;
+use common::tmpdir;
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rov-sim"))
 }
 
-fn tmpdir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("rov-sim-tune-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// Case 1, `t_end` seconds, a few evaluations per loop.
 fn short_spec(t_end: f64, evaluations: u32, seed: u64) -> TuneSpec {
@@ -124,7 +121,7 @@ fn every_tuned_loop_is_feasible_and_never_worse_than_its_feasible_start() {
 
 #[test]
 fn tuned_json_runs_the_tuned_loops_bit_for_bit() {
-    let dir = tmpdir("reproduce");
+    let dir = tmpdir("tune-reproduce");
     let spec = json!({"base": "case1", "evaluations": 16, "seed": 3});
     let mut spec_v = spec.clone();
     let mut base = Scenario::paper_case(1);
@@ -205,7 +202,7 @@ fn an_infeasible_budget_is_reported_not_hidden() {
     }
 
     // The CLI writes the results and says so with exit code 4.
-    let dir = tmpdir("infeasible");
+    let dir = tmpdir("tune-infeasible");
     let mut base = Scenario::paper_case(1);
     base.integrator.t_end = 2.0;
     std::fs::write(dir.join("base.json"), base.to_json()).unwrap();
