@@ -6,6 +6,7 @@ import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'no
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { scratchDir } from '../scratch.mjs';
 
 export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const DIST = join(ROOT, 'www', 'dist');
@@ -134,7 +135,7 @@ export async function shownMetrics(page) {
 
 /** Runs the native CLI on a scenario; returns { dir, metrics } (metrics.json parsed). */
 export function runNative(scenario) {
-  const dir = mkdtempSync(join(tmpdir(), 'rov-browser-native-'));
+  const dir = scratchDir('rov-browser-native-');
   const cfg = join(dir, 'scenario.json');
   writeFileSync(cfg, JSON.stringify(scenario));
   execFileSync(NATIVE, ['run', '--config', cfg, '--out', join(dir, 'out')], { stdio: ['ignore', 'ignore', 'inherit'] });

@@ -5,12 +5,12 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
   NATIVE, currentRun, downloadOf, launch, openPage, requirePrerequisites, shownMetrics, startSite, waitFinished,
 } from './helpers.mjs';
+import { scratchDir } from '../scratch.mjs';
 
 const LOOPS = ['proposed_ftdo', 'proposed_hgdo', 'traditional_bsmc'];
 const b64url = (v) => Buffer.from(JSON.stringify(v), 'utf8').toString('base64url');
@@ -178,7 +178,7 @@ test('the CSV export equals the native `rov-sim sweep` output for the same spec,
     ],
     loops: LOOPS,
   };
-  const dir = mkdtempSync(join(tmpdir(), 'rov-map-'));
+  const dir = scratchDir('rov-map-');
   writeFileSync(join(dir, 'spec.json'), JSON.stringify(spec));
   execFileSync(NATIVE, ['sweep', '--spec', join(dir, 'spec.json'), '--out', join(dir, 'map.csv'), '--quiet'], { stdio: ['ignore', 'ignore', 'pipe'] });
   const native = readFileSync(join(dir, 'map.csv'), 'utf8');

@@ -6,10 +6,10 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { NATIVE, canvasInk, downloadOf, launch, openPage, requirePrerequisites, shownMetrics, startSite, waitFinished } from './helpers.mjs';
+import { scratchDir } from '../scratch.mjs';
 
 const LOOPS = ['proposed_ftdo', 'proposed_hgdo', 'traditional_bsmc'];
 const b64url = (v) => Buffer.from(JSON.stringify(v), 'utf8').toString('base64url');
@@ -49,7 +49,7 @@ async function tuneAndWait(p, timeout = 120_000) {
 
 /** `rov-sim tune` on Case 1 with 5 s runs, from its own options (not the page's spec). */
 function nativeTune({ objective, budget, evaluations, seed }) {
-  const dir = mkdtempSync(join(tmpdir(), 'rov-browser-tune-'));
+  const dir = scratchDir('rov-browser-tune-');
   const base = JSON.parse(execFileSync(NATIVE, ['preset', 'case1'], { encoding: 'utf8' }));
   base.integrator.t_end = 5;
   writeFileSync(join(dir, 'base.json'), JSON.stringify(base));

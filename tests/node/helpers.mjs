@@ -1,10 +1,10 @@
-// Shared by the Node tests: the built wasm package, the native CLI, and temp dirs.
+// Shared by the Node tests: the built wasm package and the native CLI (scratch dirs: ../scratch.mjs).
 import { createRequire } from 'node:module';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { scratchDir } from '../scratch.mjs';
 
 export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const require = createRequire(import.meta.url);
@@ -26,7 +26,7 @@ export const NATIVE = join(ROOT, 'target', 'release', 'rov-sim');
 /** Runs the native CLI on `scenario`; returns { dir, metrics } with the CSVs in dir. */
 export function runNative(scenario) {
   if (!existsSync(NATIVE)) throw new Error(`no native binary at ${NATIVE}: cargo build --release`);
-  const dir = mkdtempSync(join(tmpdir(), 'rov-native-'));
+  const dir = scratchDir('rov-native-');
   const cfg = join(dir, 'scenario.json');
   writeFileSync(cfg, JSON.stringify(scenario));
   execFileSync(NATIVE, ['run', '--config', cfg, '--out', join(dir, 'out')], { stdio: ['ignore', 'ignore', 'inherit'] });

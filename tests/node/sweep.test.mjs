@@ -2,10 +2,10 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync, readFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { writeFileSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { rov, NATIVE } from './helpers.mjs';
+import { scratchDir } from '../scratch.mjs';
 
 function spec() {
   const base = rov.preset('case1');
@@ -20,7 +20,7 @@ function spec() {
 }
 
 test('wasm sweep rows equal the native sweep CSV', () => {
-  const dir = mkdtempSync(join(tmpdir(), 'rov-sweep-'));
+  const dir = scratchDir('rov-sweep-');
   writeFileSync(join(dir, 'spec.json'), JSON.stringify(spec()));
   execFileSync(NATIVE, ['sweep', '--quiet', '--spec', join(dir, 'spec.json'), '--out', join(dir, 'out.csv')]);
   const native = readFileSync(join(dir, 'out.csv'), 'utf8');

@@ -3,11 +3,11 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync, readFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { writeFileSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { Worker } from 'node:worker_threads';
 import { NATIVE, TUNE_PKG, tuneRov } from './helpers.mjs';
+import { scratchDir } from '../scratch.mjs';
 
 const rov = tuneRov();
 
@@ -71,7 +71,7 @@ async function tuneOnPool(n) {
 }
 
 test('a worker pool gives the CLI\'s tune.json and tuned.json bytes', async () => {
-  const dir = mkdtempSync(join(tmpdir(), 'rov-tune-'));
+  const dir = scratchDir('rov-tune-');
   writeFileSync(join(dir, 'spec.json'), JSON.stringify(spec()));
   execFileSync(NATIVE, ['tune', '--quiet', '--spec', join(dir, 'spec.json'), '--out', join(dir, 'out')], { stdio: ['ignore', 'ignore', 'inherit'] });
   const tuneJson = readFileSync(join(dir, 'out', 'tune.json'), 'utf8');
