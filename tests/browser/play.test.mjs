@@ -212,10 +212,20 @@ test('pin: the pinned run stays as a faint ghost on every plot and the metrics s
 test('while a new run streams in, the previous run is ghosted automatically', async () => {
   // Plots off screen wait for the end of the run; this one is on screen.
   await page.locator('[data-chart="err-x"]').scrollIntoViewIfNeeded();
+  // The ghosts last only while the run streams in, which can be shorter than a polling
+  // interval: record every value the attribute takes (a mutation's old value is the value the
+  // one before it set), in the page, from before the edit.
+  await page.evaluate(() => {
+    const el = document.querySelector('[data-chart="err-x"]');
+    const seen = [];
+    const obs = new MutationObserver((records) => seen.push(...records.map((r) => r.oldValue)));
+    obs.observe(el, { attributes: true, attributeFilter: ['data-ghosts'], attributeOldValue: true });
+    window.__ghosts = () => [...seen, ...obs.takeRecords().map((r) => r.oldValue), el.dataset.ghosts];
+  });
   const before = await editField('integrator.t_end', 300);
-  await page.waitForFunction(() => document.getElementById('status').dataset.state === 'running');
-  await page.waitForFunction(() => document.querySelector('[data-chart="err-x"]').dataset.ghosts === '3');
   const run = await waitFinished(page, before);
+  const ghosts = await page.evaluate(() => window.__ghosts());
+  assert.ok(ghosts.includes('3'), `the previous run's three loops ghosted while the new one streamed in (values: ${ghosts})`);
   assert.equal(await page.getAttribute('[data-chart="err-x"]', 'data-ghosts'), '0', 'no ghost once the run is in');
   await waitFinished(page, await editField('integrator.t_end', 100));
   assert.ok(run > before);
