@@ -177,7 +177,7 @@ impl DisturbanceSignal {
     }
 
     /// `[τ_do(t0), τ_do(t1)]`, bit for bit `[at(t0), at(t1)]`: both instants' sinusoids in
-    /// two lanes (`fmath::sincos_x2`), which costs about what one instant does alone.
+    /// two lanes (`fmath::sin_or_cos_x2`), which costs about what one instant does alone.
     pub fn at_x2(&self, t: [f64; 2]) -> [V3; 2] {
         let v = self.eval(f64x2::new(t)).map(f64x2::to_array);
         [0, 1].map(|i| V3::new(v[0][i], v[1][i], v[2][i]))

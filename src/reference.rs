@@ -6,8 +6,8 @@
 //! wrapped), so `ψ_e = ψ − ψ_d` is meaningful over many laps.
 
 use crate::model::V3;
-use wide::f64x2;
 use serde::{Deserialize, Serialize};
+use wide::f64x2;
 
 /// A reference trajectory. `"type"` selects the shape.
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -11,7 +11,6 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rov-sim"))
 }
 
-
 #[test]
 fn preset_prints_the_preset() {
     for name in Scenario::PRESETS {

@@ -17,7 +17,6 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rov-sim"))
 }
 
-
 /// Case 1, `t_end` seconds, a few evaluations per loop.
 fn short_spec(t_end: f64, evaluations: u32, seed: u64) -> TuneSpec {
     let mut base = Scenario::paper_case(1);

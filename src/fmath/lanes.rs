@@ -38,7 +38,11 @@ impl Lane for f64 {
     }
     #[inline(always)]
     fn lane_sin_or_cos(self, cosine: bool) -> Self {
-        if cosine { super::cos(self) } else { super::sin(self) }
+        if cosine {
+            super::cos(self)
+        } else {
+            super::sin(self)
+        }
     }
 }
 

@@ -330,7 +330,9 @@ fn two_lane_sin_and_cos_equal_the_scalar_ones_bit_for_bit() {
         let b = (k as f64 * std::f64::consts::FRAC_PI_4).to_bits();
         xs.extend((0..8).map(|d| f64::from_bits(b.wrapping_add(d).wrapping_sub(4))));
     }
-    for ix in [0x3e46a09e_u32, 0x3fe921fb, 0x4002d97c, 0x400f6a7a, 0x4012d97c, 0x4015fdbc, 0x401921fb, 0x401c463b, 0x413921fb] {
+    for ix in
+        [0x3e46a09e_u32, 0x3fe921fb, 0x4002d97c, 0x400f6a7a, 0x4012d97c, 0x4015fdbc, 0x401921fb, 0x401c463b, 0x413921fb]
+    {
         for hi in [ix - 1, ix, ix + 1] {
             for lo in [0u32, 0x5444_2d18, u32::MAX] {
                 let v = f64::from_bits((hi as u64) << 32 | lo as u64);
@@ -351,8 +353,10 @@ fn two_lane_sin_and_cos_equal_the_scalar_ones_bit_for_bit() {
             assert_eq!(bits(s), [w0.0, w1.0], "sin of [{x0:e}, {x1:e}]");
             assert_eq!(bits(c), [w0.1, w1.1], "cos of [{x0:e}, {x1:e}]");
             let v = f64x2::new([x0, x1]);
-            assert_eq!(bits(sin_or_cos_x2(v, false)), [w0.0, w1.0], "sin_or_cos_x2([{x0:e}, {x1:e}], false)");
-            assert_eq!(bits(sin_or_cos_x2(v, true)), [w0.1, w1.1], "sin_or_cos_x2([{x0:e}, {x1:e}], true)");
+            // Against `sin` and `cos` themselves (their tiny-argument cut differs from sincos's).
+            let each = |f: fn(f64) -> f64| [f(x0).to_bits(), f(x1).to_bits()];
+            assert_eq!(bits(sin_or_cos_x2(v, false)), each(sin), "sin_or_cos_x2([{x0:e}, {x1:e}], false)");
+            assert_eq!(bits(sin_or_cos_x2(v, true)), each(cos), "sin_or_cos_x2([{x0:e}, {x1:e}], true)");
         }
     }
 }

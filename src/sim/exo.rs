@@ -252,6 +252,31 @@ mod tests {
     }
 
     #[test]
+    fn chunks_computed_two_instants_at_a_time_equal_one_at_a_time() {
+        // RK4 chunks pair each step's mid and end; other methods pair two steps' ends, with a
+        // single one left over when the chunk has an odd number of steps.
+        let bits = |e: &Exo| {
+            let r = e.reference;
+            [r.eta, r.eta_dot, r.eta_ddot, e.tau_do].map(|v| v.map(f64::to_bits))
+        };
+        for method in [crate::sim::integrator::Method::Rk4, crate::sim::integrator::Method::Euler] {
+            let mut s = Scenario::paper_case(2);
+            s.integrator.method = method;
+            let mut src = ExoSource::new(&s, None);
+            let (dt, mid) = (s.integrator.dt, src.mid);
+            for (k, n) in [(0, 7), (7, CHUNK), (CHUNK + 7, 1), (90_001, 33)] {
+                let got: Vec<_> = src.chunk(k, n).to_vec();
+                assert_eq!(got.len() as u64, n);
+                for (j, [m, e]) in (k..k + n).zip(&got) {
+                    let end = src.at((j + 1) as f64 * dt);
+                    let want_mid = if mid { src.at((j as f64 + 0.5) * dt) } else { end };
+                    assert_eq!((bits(m), bits(e)), (bits(&want_mid), bits(&end)), "{method:?}, step {j}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn a_shared_table_gives_the_same_bits_at_any_scale() {
         let mut base = Scenario::paper_case(1);
         base.integrator.t_end = 2.0;
