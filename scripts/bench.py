@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Per-step speed of the three Case 1 loops: the C reference, the native core and the wasm
-package in Node, side by side, against issue 10's goals; then the module sizes and a
-cross-check of the C and Rust numbers.  `make bench` runs it.
+package in Node, side by side, against issue 10's goals: each loop alone, then Case 1 as one run
+of the three (see `whole_case`); then the module sizes and a cross-check of the C and Rust
+numbers.  `make bench` runs it.
 
     python3 scripts/bench.py [reps]        (default 7 rounds; best of them for each figure)
 
@@ -78,9 +79,36 @@ def measure():
             c = ci
         for lid in ci:
             c[lid]["ns_per_step"] = min(c[lid]["ns_per_step"], ci[lid]["ns_per_step"])
+        for lid in ni:
             n[lid] = min(n.get(lid, float("inf")), ni[lid])
             w[lid] = min(w.get(lid, float("inf")), wi[lid])
     return c, n, w
+
+
+def whole_case(c, n, w):
+    """Case 1 as one run of its three loops, as `rov-sim run` and the page run it: the core
+    computes the reference and the disturbance once per time point for all three (`all`), the C
+    program once per loop, so the C figure for the case is the sum of its three loops. A loop's
+    share of the run is its own time plus a third of the shared signals: with `T_i` the loop
+    alone and `T` the run, the signals cost `E = (sum T_i - T) / 2` per step (the singles compute
+    them three times, the run once), so the share is `T_i - 2E/3`, and the shares add up to `T`."""
+    ids = list(c)
+    c_all = sum(c[i]["ns_per_step"] for i in ids)
+    print("\nCase 1 as one run of the three loops (reference and disturbance once per time point for the three)")
+    print("                        C   native   wasm   native/C (goal ≤ 0.5)   wasm/C (goal ≤ 0.75)")
+    mark = lambda ratio, goal: f"{ratio:.2f} {'ok' if ratio <= goal else 'MISSED'}"
+    print(f"{'all three, per step':<18} {c_all:>7.1f} {n['all']:>8.1f} {w['all']:>6.1f}   "
+          f"{mark(n['all'] / c_all, GOAL_NATIVE):>21}   {mark(w['all'] / c_all, GOAL_WASM):>20}")
+    share = {}
+    for name, t in (("native", n), ("wasm", w)):
+        e = (sum(t[i] for i in ids) - t["all"]) / 2
+        share[name] = {i: t[i] - 2 * e / 3 for i in ids}
+        print(f"  shared signals {name}: {e:.1f} ns per step (E = (sum of singles - run) / 2)")
+    print("loop shares (T_i - 2E/3)  C   native   wasm   native/C                wasm/C")
+    for i in ids:
+        cn, nn, wn = c[i]["ns_per_step"], share["native"][i], share["wasm"][i]
+        print(f"{i:<18} {cn:>7.1f} {nn:>8.1f} {wn:>6.1f}   {mark(nn / cn, GOAL_NATIVE):>21}   {mark(wn / cn, GOAL_WASM):>20}")
+    print("issue 10's own figures (its C: 1305, 720, 642 ns): native ≤ 650, 360, 320; wasm ≤ 980, 540, 480 ns")
 
 
 def rust_metrics():
@@ -137,6 +165,7 @@ def main():
         cn, nn, wn = c[lid]["ns_per_step"], n[lid], w[lid]
         mark = lambda ratio, goal: f"{ratio:.2f} {'ok' if ratio <= goal else 'MISSED'}"
         print(f"{lid:<18} {cn:>7.1f} {nn:>8.1f} {wn:>6.1f}   {mark(nn / cn, GOAL_NATIVE):>21}   {mark(wn / cn, GOAL_WASM):>20}")
+    whole_case(c, n, w)
     print(sh(["python3", "scripts/wasm.py", "--sizes"]).rstrip())
     if not cross_check(c, rust_metrics()):
         sys.exit("C and Rust disagree beyond the tolerance")

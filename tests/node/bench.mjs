@@ -1,6 +1,7 @@
 // Benchmark of the wasm build beside the native one: ns per RK4 step for each of the paper's
-// three loops (case 1, 1e5 steps, metrics only, best of N after one untimed run), and the
-// .wasm sizes.
+// three loops (case 1, 1e5 steps, metrics only, best of N after one untimed run), one loop at
+// a time and then as one run of all three (`all`: the reference and disturbance computed once
+// per time point for the three, as the page does), and the .wasm sizes.
 //   node tests/node/bench.mjs [reps]              (make bench-wasm)
 //   node tests/node/bench.mjs [reps] --wasm-json  (wasm only, one JSON line; scripts/bench.py)
 import { execFileSync } from 'node:child_process';
@@ -16,9 +17,10 @@ const wasmOnly = process.argv.includes('--wasm-json');
 function wasmNsPerStep() {
   const base = rov.preset('case1');
   const res = {};
-  for (const l of base.loops) {
+  const runs = [...base.loops.map((l) => [l.id, [l]]), ['all', base.loops]];
+  for (const [id, loops] of runs) {
     const s = structuredClone(base);
-    s.loops = [l];
+    s.loops = loops;
     // One untimed run first: V8 starts a module's functions in its baseline compiler and
     // optimises them in the background during the first run, which would otherwise be in the
     // figure of a fresh process's only run (--wasm-json): best of four fresh processes each
@@ -33,7 +35,7 @@ function wasmNsPerStep() {
       best = Math.min(best, (sim.elapsedMs * 1e6) / sim.totalSteps);
       sim.free();
     }
-    res[l.id] = Number(best.toFixed(1));
+    res[id] = Number(best.toFixed(1));
   }
   return res;
 }
@@ -53,6 +55,7 @@ if (wasmOnly) {
   const native = JSON.parse(out.split('\n').find((l) => l.startsWith('json: ')).slice(6));
   const wasm = wasmNsPerStep();
   console.log(`\nns per RK4 step, case 1, best of ${reps}; ${cpus()[0].model}, Node ${process.version}`);
+  console.log('loop (all: Case 1 as one run of the three, per step)');
   console.log('loop                native   wasm (Node)   wasm/native');
   for (const id of Object.keys(wasm)) {
     console.log(`${id.padEnd(18)} ${native[id].toFixed(1).padStart(7)}   ${wasm[id].toFixed(1).padStart(11)}   ${(wasm[id] / native[id]).toFixed(2).padStart(11)}`);
