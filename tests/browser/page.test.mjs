@@ -222,16 +222,37 @@ test('a bad value shows the core\'s message beside its field; fixing it runs aga
 });
 
 test('a new edit cancels the run in flight; the last edit wins', async () => {
+  // Every value data-run takes from here on (the generation of each run reported finished):
+  // a cancelled run must never be among them.
+  await page.evaluate(() => {
+    const s = document.getElementById('status');
+    const seen = [];
+    const obs = new MutationObserver((records) => seen.push(...records.map((r) => r.oldValue)));
+    obs.observe(s, { attributes: true, attributeFilter: ['data-run'], attributeOldValue: true });
+    window.__finishedRuns = () => [...seen, ...obs.takeRecords().map((r) => r.oldValue), s.dataset.run];
+  });
   const before = await editField('integrator.t_end', 400);
-  await page.waitForFunction(() => document.getElementById('status').dataset.state === 'running');
-  // Long runs show their progress.
-  await page.waitForFunction(() => document.getElementById('progress').value > 0.05 && /t = \d/.test(document.getElementById('status-text').textContent));
+  const cancelled = await page.getAttribute('#status', 'data-run-gen');
+  // At once: the 400 s run takes ~0.5 s in the core, a key press a few ms. Waiting for its
+  // progress first left only its last ~100 ms for this edit (a committed edit shows no progress
+  // for its first 250 ms), and a faster core made that window close (a CI run saw it finish).
   await editField('integrator.t_end', 20);
   const run = await waitFinished(page, before);
+  const finished = await page.evaluate(() => window.__finishedRuns());
+  assert.ok(!finished.includes(cancelled), `the superseded run ${cancelled} never reports finished (finished: ${finished})`);
+  assert.ok(run > Number(cancelled), `the run shown (${run}) is the last edit's, after ${cancelled}`);
   const exported = await exportJson();
   assert.equal(exported.scenario.integrator.t_end, 20);
   assert.equal(exported.metrics[0].t_end, 20);
-  assert.ok(run >= before + 2);
+  await waitFinished(page, await editField('integrator.t_end', 100));
+});
+
+test('a long run shows its progress while it runs', async () => {
+  const before = await editField('integrator.t_end', 400);
+  await page.waitForFunction(() => document.getElementById('status').dataset.state === 'running');
+  await page.waitForFunction(() => document.getElementById('progress').value > 0.05 && /t = \d/.test(document.getElementById('status-text').textContent));
+  await waitFinished(page, before);
+  assert.equal(await page.isHidden('#progress'), true, 'the progress bar goes once the run is in');
   await waitFinished(page, await editField('integrator.t_end', 100));
 });
 
