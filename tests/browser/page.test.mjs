@@ -248,10 +248,23 @@ test('a new edit cancels the run in flight; the last edit wins', async () => {
 });
 
 test('a long run shows its progress while it runs', async () => {
+  // What the progress bar and the status text show at each change, from before the edit: the
+  // run (~0.5 s) shows progress only after its first 250 ms, so polling for it would race the end.
+  await page.evaluate(() => {
+    const bar = document.getElementById('progress');
+    const text = document.getElementById('status-text');
+    const seen = [];
+    const look = () => { if (!bar.hidden) seen.push({ value: bar.value, text: text.textContent }); };
+    const obs = new MutationObserver(look);
+    obs.observe(bar, { attributes: true });
+    obs.observe(text, { childList: true, characterData: true, subtree: true });
+    window.__progress = () => { obs.disconnect(); return seen; };
+  });
   const before = await editField('integrator.t_end', 400);
-  await page.waitForFunction(() => document.getElementById('status').dataset.state === 'running');
-  await page.waitForFunction(() => document.getElementById('progress').value > 0.05 && /t = \d/.test(document.getElementById('status-text').textContent));
   await waitFinished(page, before);
+  const seen = await page.evaluate(() => window.__progress());
+  const shown = seen.filter((p) => p.value > 0.05 && p.value < 1 && /Running… t = \d+\.\d s of 400 s/.test(p.text));
+  assert.ok(shown.length > 0, `progress and t shown while the run ran (seen: ${JSON.stringify(seen.slice(-5))})`);
   assert.equal(await page.isHidden('#progress'), true, 'the progress bar goes once the run is in');
   await waitFinished(page, await editField('integrator.t_end', 100));
 });
