@@ -99,6 +99,24 @@ export async function waitFinished(page, after = 0, timeout = 60_000) {
 export const currentRun = async (page) => Number((await page.getAttribute('#status', 'data-run')) ?? 0);
 
 /**
+ * Records every value attribute `attr` of the element at `selector` takes from now on, in the
+ * page: a value that lasts less than a polling interval is still seen (a mutation's old value is
+ * the value the one before it set). Returns a function that gives them, oldest first, ending
+ * with the value now.
+ */
+export async function watchAttribute(page, selector, attr) {
+  const key = `${selector}|${attr}`;
+  await page.evaluate(({ selector, attr, key }) => {
+    const el = document.querySelector(selector);
+    const seen = [];
+    const obs = new MutationObserver((records) => seen.push(...records.map((r) => r.oldValue)));
+    obs.observe(el, { attributes: true, attributeFilter: [attr], attributeOldValue: true });
+    (window.__watched ??= {})[key] = () => [...seen, ...obs.takeRecords().map((r) => r.oldValue), el.getAttribute(attr)];
+  }, { selector, attr, key });
+  return () => page.evaluate((key) => window.__watched[key](), key);
+}
+
+/**
  * Per canvas in `selector`: how many pixels are close to one of `colors` (the loops' line
  * colours) and how many are not background. Reads the canvas bitmaps themselves.
  */

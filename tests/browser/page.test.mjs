@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
   NATIVE, PALETTE, canvasInk, currentRun, downloadOf, launch, metricAt, openPage, parseCsv,
-  requirePrerequisites, runNative, shownMetrics, startSite, waitFinished,
+  requirePrerequisites, runNative, shownMetrics, startSite, waitFinished, watchAttribute,
 } from './helpers.mjs';
 
 let site, browser, page;
@@ -224,13 +224,7 @@ test('a bad value shows the core\'s message beside its field; fixing it runs aga
 test('a new edit cancels the run in flight; the last edit wins', async () => {
   // Every value data-run takes from here on (the generation of each run reported finished):
   // a cancelled run must never be among them.
-  await page.evaluate(() => {
-    const s = document.getElementById('status');
-    const seen = [];
-    const obs = new MutationObserver((records) => seen.push(...records.map((r) => r.oldValue)));
-    obs.observe(s, { attributes: true, attributeFilter: ['data-run'], attributeOldValue: true });
-    window.__finishedRuns = () => [...seen, ...obs.takeRecords().map((r) => r.oldValue), s.dataset.run];
-  });
+  const finishedRuns = await watchAttribute(page, '#status', 'data-run');
   const before = await editField('integrator.t_end', 400);
   const cancelled = await page.getAttribute('#status', 'data-run-gen');
   // At once: the 400 s run takes ~0.5 s in the core, a key press a few ms. Waiting for its
@@ -238,7 +232,7 @@ test('a new edit cancels the run in flight; the last edit wins', async () => {
   // for its first 250 ms), and a faster core made that window close (a CI run saw it finish).
   await editField('integrator.t_end', 20);
   const run = await waitFinished(page, before);
-  const finished = await page.evaluate(() => window.__finishedRuns());
+  const finished = await finishedRuns();
   assert.ok(!finished.includes(cancelled), `the superseded run ${cancelled} never reports finished (finished: ${finished})`);
   assert.ok(run > Number(cancelled), `the run shown (${run}) is the last edit's, after ${cancelled}`);
   const exported = await exportJson();

@@ -6,6 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   currentRun, downloadOf, launch, metricAt, openPage, requirePrerequisites, runNative, shownMetrics, startSite, waitFinished,
+  watchAttribute,
 } from './helpers.mjs';
 
 let site, browser, page;
@@ -213,18 +214,11 @@ test('while a new run streams in, the previous run is ghosted automatically', as
   // Plots off screen wait for the end of the run; this one is on screen.
   await page.locator('[data-chart="err-x"]').scrollIntoViewIfNeeded();
   // The ghosts last only while the run streams in, which can be shorter than a polling
-  // interval: record every value the attribute takes (a mutation's old value is the value the
-  // one before it set), in the page, from before the edit.
-  await page.evaluate(() => {
-    const el = document.querySelector('[data-chart="err-x"]');
-    const seen = [];
-    const obs = new MutationObserver((records) => seen.push(...records.map((r) => r.oldValue)));
-    obs.observe(el, { attributes: true, attributeFilter: ['data-ghosts'], attributeOldValue: true });
-    window.__ghosts = () => [...seen, ...obs.takeRecords().map((r) => r.oldValue), el.dataset.ghosts];
-  });
+  // interval: every value the attribute takes is recorded, from before the edit.
+  const ghostValues = await watchAttribute(page, '[data-chart="err-x"]', 'data-ghosts');
   const before = await editField('integrator.t_end', 300);
   const run = await waitFinished(page, before);
-  const ghosts = await page.evaluate(() => window.__ghosts());
+  const ghosts = await ghostValues();
   assert.ok(ghosts.includes('3'), `the previous run's three loops ghosted while the new one streamed in (values: ${ghosts})`);
   assert.equal(await page.getAttribute('[data-chart="err-x"]', 'data-ghosts'), '0', 'no ghost once the run is in');
   await waitFinished(page, await editField('integrator.t_end', 100));
