@@ -38,6 +38,10 @@ GOAL_WASM = 0.75
 TOL = {"proposed_ftdo": 1e-5, "proposed_hgdo": 1e-9, "traditional_bsmc": 1e-9}
 
 
+def mark(ratio, goal):
+    return f"{ratio:.2f} {'ok' if ratio <= goal else 'MISSED'}"
+
+
 def sh(cmd, **kw):
     return subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=ROOT, **kw).stdout
 
@@ -96,7 +100,6 @@ def whole_case(c, n, w):
     c_all = sum(c[i]["ns_per_step"] for i in ids)
     print("\nCase 1 as one run of the three loops (reference and disturbance once per time point for the three)")
     print("                        C   native   wasm   native/C (goal ≤ 0.5)   wasm/C (goal ≤ 0.75)")
-    mark = lambda ratio, goal: f"{ratio:.2f} {'ok' if ratio <= goal else 'MISSED'}"
     print(f"{'all three, per step':<18} {c_all:>7.1f} {n['all']:>8.1f} {w['all']:>6.1f}   "
           f"{mark(n['all'] / c_all, GOAL_NATIVE):>21}   {mark(w['all'] / c_all, GOAL_WASM):>20}")
     share = {}
@@ -163,7 +166,6 @@ def main():
     print("loop                    C   native   wasm   native/C (goal ≤ 0.5)   wasm/C (goal ≤ 0.75)")
     for lid in c:
         cn, nn, wn = c[lid]["ns_per_step"], n[lid], w[lid]
-        mark = lambda ratio, goal: f"{ratio:.2f} {'ok' if ratio <= goal else 'MISSED'}"
         print(f"{lid:<18} {cn:>7.1f} {nn:>8.1f} {wn:>6.1f}   {mark(nn / cn, GOAL_NATIVE):>21}   {mark(wn / cn, GOAL_WASM):>20}")
     whole_case(c, n, w)
     print(sh(["python3", "scripts/wasm.py", "--sizes"]).rstrip())
