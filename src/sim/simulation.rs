@@ -22,7 +22,7 @@ use crate::push::{Push, PushSchedule};
 use crate::recorder::{Recorder, BASE_CHANNELS, ESTIMATE_CHANNELS, WORLD_CHANNELS};
 use crate::sim::closed_loop::{self, ClosedLoop, Drive, Exo, StageOut, StateVec, WorldIn};
 use crate::sim::exo::{ExoPair, ExoSource, ExoTable, CHUNK};
-use crate::sim::world::{self, LoopWorld, WorldSource, WorldStep};
+use crate::sim::world::{self, LoopWorld, WorldChunk, WorldSource, WorldStep};
 use std::collections::TryReserveError;
 
 // Status lives on the ground (metrics reports it too); `sim::simulation::Status` still names it.
@@ -34,7 +34,7 @@ pub trait LoopRun: Send {
     /// Advances one step per pair of exogenous signals (mid-step, end-of-step; see
     /// [`super::exo`]), from the step the loop is at; stops early when it diverges. `world`
     /// holds the world at each step's end, for a scenario outside the ideal one.
-    fn advance(&mut self, exo: &[ExoPair], world: Option<&[WorldStep]>);
+    fn advance(&mut self, exo: &[ExoPair], world: Option<WorldChunk>);
     /// Adds a push from the next step on ([`Simulation::push`]).
     fn add_push(&mut self, p: &Push);
     fn status(&self) -> &Status;
@@ -404,17 +404,17 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
                 let (actuator, input) = (lw.actuator.as_ref(), lw.observer_input);
                 rk4(x, &self.k1, dt, |stage, xs| {
                     let e = if stage == Stage::Mid { mid } else { end };
-                    sys.derivative_world(e, xs, wi, |law| match drive {
-                        StepDrive::Held(d) => d,
-                        StepDrive::Law => {
+                    match drive {
+                        StepDrive::Held(d) => sys.derivative_world_held(e, xs, wi, &d),
+                        StepDrive::Law => sys.derivative_world(e, xs, wi, |law| {
                             let plant = actuator.map_or(*law, |a| a.saturate(law));
                             Drive {
                                 plant,
                                 observer: if input == ObserverInput::Commanded { *law } else { plant },
                                 cmd: *law,
                             }
-                        }
-                    })
+                        }),
+                    }
                 })
             }
             (Method::Euler, _) => euler(x, &self.k1, dt),
@@ -436,12 +436,13 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> LoopRun for Run<O
         &self.id
     }
 
-    fn advance(&mut self, exo: &[ExoPair], world: Option<&[WorldStep]>) {
-        for (j, pair) in exo.iter().enumerate() {
+    fn advance(&mut self, exo: &[ExoPair], world: Option<WorldChunk>) {
+        let mut walk = world.map(WorldChunk::walk);
+        for pair in exo {
             if !self.status.is_running() {
                 break;
             }
-            self.step_once(pair, world.map(|w| &w[j]));
+            self.step_once(pair, walk.as_mut().map(|w| w.step()));
         }
     }
 

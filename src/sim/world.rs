@@ -81,24 +81,69 @@ impl WorldSource {
     }
 
     /// The world at the ends of steps `k..k + n`, i.e. at `t_{k+1} … t_{k+n}`, which must
-    /// follow the last chunk (the samples are drawn in order).
-    pub fn chunk(&mut self, k: u64, n: u64) -> &[WorldStep] {
+    /// follow the last chunk (the samples are drawn in order). Only the steps where a sample
+    /// starts carry anything ([`WorldChunk::at`]): the others hold what the loops took at the
+    /// sample before, so they are not stored (a copy of the world per step cost 7 % of a
+    /// realistic run's instructions).
+    pub fn chunk(&mut self, k: u64, n: u64) -> WorldChunk<'_> {
         self.buf.clear();
-        for j in k + 1..=k + n {
-            let sample = j.is_multiple_of(self.every);
-            if sample {
-                if let Some(noise) = &mut self.noise {
-                    self.last.offsets = Some(noise.sample(false));
-                }
-                if let Some(c) = &mut self.current {
-                    let [x, y] = c.sample(false);
-                    self.last.current = Some(V3::new(x, y, 0.0));
-                }
+        let first = (k + 1).div_ceil(self.every) * self.every;
+        let mut j = first;
+        while j <= k + n {
+            if let Some(noise) = &mut self.noise {
+                self.last.offsets = Some(noise.sample(false));
             }
-            self.last.sample = sample;
+            if let Some(c) = &mut self.current {
+                let [x, y] = c.sample(false);
+                self.last.current = Some(V3::new(x, y, 0.0));
+            }
+            self.last.sample = true;
             self.buf.push(self.last);
+            j += self.every;
         }
-        &self.buf
+        WorldChunk { first: first - (k + 1), every: self.every, samples: &self.buf }
+    }
+}
+
+/// A step's end where no sample starts: the loops hold what they took at the last sample.
+pub const HELD: WorldStep = WorldStep { offsets: None, current: None, sample: false };
+
+/// The world over a chunk of steps ([`WorldSource::chunk`]): the samples starting in it, the
+/// first at the end of its step `first`, then every `every` steps.
+#[derive(Clone, Copy, Debug)]
+pub struct WorldChunk<'a> {
+    first: u64,
+    every: u64,
+    samples: &'a [WorldStep],
+}
+
+impl<'a> WorldChunk<'a> {
+    /// A walk over the chunk's steps in order, handing out each step end's world.
+    pub fn walk(self) -> WorldWalk<'a> {
+        WorldWalk { next: self.first, every: self.every, j: 0, samples: self.samples.iter() }
+    }
+}
+
+/// See [`WorldChunk::walk`].
+#[derive(Clone, Debug)]
+pub struct WorldWalk<'a> {
+    next: u64,
+    every: u64,
+    j: u64,
+    samples: std::slice::Iter<'a, WorldStep>,
+}
+
+impl<'a> WorldWalk<'a> {
+    /// The world at the end of the next step of the chunk.
+    #[inline]
+    pub fn step(&mut self) -> &'a WorldStep {
+        let j = self.j;
+        self.j += 1;
+        if j != self.next {
+            return &HELD;
+        }
+        self.next += self.every;
+        self.samples.next().unwrap_or(&HELD)
     }
 }
 
