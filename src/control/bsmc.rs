@@ -100,6 +100,11 @@ impl Controller for Bsmc {
         }
     }
 
+    #[inline]
+    fn derivative(&self, c: &StageCtx, _: &CtrlState) -> CtrlState {
+        [c.eta - c.reference.eta, V3::zeros(), V3::zeros(), V3::zeros()]
+    }
+
     fn state_names(&self) -> [&'static str; 4] {
         ["int_eta_e", "unused", "unused", "unused"]
     }

@@ -139,6 +139,17 @@ impl CfBsmc {
         }
     }
 
+    /// The state derivative `[η_e, υ_df', υ_df'', φ']` (eq 14–20), with `s1` and `e_f`.
+    #[inline(always)]
+    fn states(&self, c: &StageCtx, x: &CtrlState) -> (CtrlState, V3, V3) {
+        let [z, nu_df, nu_df_dot, phi] = *x;
+        let (eta_e, s1, nu_d) = self.virtual_control(c, &z, &phi);
+        let nu_df_ddot = self.filter.accel(&nu_df, &nu_df_dot, &nu_d);
+        let e_f = nu_df - nu_d;
+        let phi_dot = self.compensation_rate(c, &phi, &s1, &e_f);
+        ([eta_e, nu_df_dot, nu_df_ddot, phi_dot], s1, e_f)
+    }
+
     /// `(η_e, s1, υ_d)` of eq 14–19.
     #[inline]
     fn virtual_control(&self, c: &StageCtx, z: &V3, phi: &V3) -> (V3, V3, V3) {
@@ -174,17 +185,19 @@ impl Controller for CfBsmc {
 
     #[inline]
     fn evaluate(&self, c: &StageCtx, x: &CtrlState, tau_d_hat: &V3) -> ControlOutput {
-        let [z, nu_df, nu_df_dot, phi] = *x;
-        let (eta_e, s1, nu_d) = self.virtual_control(c, &z, &phi);
-        let nu_df_ddot = self.filter.accel(&nu_df, &nu_df_dot, &nu_d);
-        let e_f = nu_df - nu_d;
+        let [_, nu_df, nu_df_dot, phi] = *x;
+        let (dx, s1, e_f) = self.states(c, x);
         let s2 = self.m.component_mul(&(c.nu - nu_df));
-        let phi_dot = self.compensation_rate(c, &phi, &s1, &e_f);
         let tau = c.cd - tau_d_hat + self.m.component_mul(&nu_df_dot)
             - self.m_inv.component_mul(&c.j.apply_t(&s1))
             - self.k3.component_mul(&s2)
             - self.k4.component_mul(&tanh3(&s2));
-        ControlOutput { tau, dx: [eta_e, nu_df_dot, nu_df_ddot, phi_dot], signals: [phi, e_f, s1, s2] }
+        ControlOutput { tau, dx, signals: [phi, e_f, s1, s2] }
+    }
+
+    #[inline]
+    fn derivative(&self, c: &StageCtx, x: &CtrlState) -> CtrlState {
+        self.states(c, x).0
     }
 
     fn state_names(&self) -> [&'static str; 4] {

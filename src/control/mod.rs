@@ -48,6 +48,13 @@ pub trait Controller {
     const DIM: usize;
     fn initial_state(&self, ctx: &StageCtx) -> CtrlState;
     fn evaluate(&self, ctx: &StageCtx, x: &CtrlState, tau_d_hat: &V3) -> ControlOutput;
+    /// The state derivative alone, bit for bit [`Controller::evaluate`]'s `dx`: for the RK4
+    /// stages of a sampled control, whose `τ` is the one held from the sample's start, so the
+    /// law's `τ` (its `tanh` above all) is not formed for nothing.
+    #[inline(always)]
+    fn derivative(&self, ctx: &StageCtx, x: &CtrlState) -> CtrlState {
+        self.evaluate(ctx, x, &V3::zeros()).dx
+    }
     /// Names of the state vectors, for divergence messages.
     fn state_names(&self) -> [&'static str; 4];
     /// Channel names (three per vector) of the recorded `signals`, in order; may be shorter

@@ -4,9 +4,9 @@
 //! with the FTDO), so the integrator does no work on padding. The derivative is a pure function
 //! of the exogenous signals at `t` and `x`, so any integrator stage can call it.
 
-use crate::control::{Controller, StageCtx};
+use crate::control::{Controller, CtrlState, StageCtx};
 use crate::model::{Plant, Rotation, V3};
-use crate::observer::Observer;
+use crate::observer::{ObsState, Observer};
 use crate::reference::RefSample;
 use crate::sim::world::Meas;
 use nalgebra::SVector;
@@ -186,12 +186,38 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
         x
     }
 
-    /// `x'` alone, for the later RK4 stages.
+    /// `x'` alone, for the later RK4 stages. With `held` (a sampled control's `τ`), the law's
+    /// `τ` is not formed: only what the controller's states need ([`Controller::derivative`]).
     #[inline(always)]
     pub fn derivative(&self, exo: &Exo, x: &StateVec<N>, held: Option<&V3>) -> StateVec<N> {
         let mut dx = StateVec::<N>::zeros();
-        self.eval_with(exo, x, held, &mut dx, |_| ());
+        match held {
+            Some(tau) => {
+                let c = self.ctx(exo, x);
+                let (obs, ctrl) = Self::blocks(x);
+                put(&mut dx, ETA, &c.j.apply(&c.nu));
+                let mut tau_do = exo.tau_do * self.disturbance_scale;
+                if let Some(f) = &self.push {
+                    tau_do += c.j.apply_t(f);
+                }
+                put(&mut dx, NU, &self.plant.nu_dot(&c.cd, tau, &tau_do));
+                self.put_blocks(&mut dx, &obs, &c.nu, &c.cd, tau, &self.controller.derivative(&c, &ctrl));
+            }
+            None => self.eval_with(exo, x, None, &mut dx, |_| ()),
+        }
         dx
+    }
+
+    /// The observer's derivative (fed `tau`) and the controller's `ctrl_dx` into `dx`.
+    #[inline(always)]
+    fn put_blocks(&self, dx: &mut StateVec<N>, obs: &ObsState, nu: &V3, cd: &V3, tau: &V3, ctrl_dx: &CtrlState) {
+        let dobs = self.observer.derivative(obs, nu, cd, tau);
+        for (k, v) in dobs.iter().enumerate().take(O::DIM / 3) {
+            put(dx, OBS + 3 * k, v);
+        }
+        for (k, v) in ctrl_dx.iter().enumerate().take(C::DIM / 3) {
+            put(dx, Self::CTRL + 3 * k, v);
+        }
     }
 
     /// Writes `x'` into `dx` (every component) and hands `then` what is recorded. A callback
@@ -264,6 +290,46 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
         drive: impl FnOnce(&V3) -> Drive,
         then: impl FnOnce(&StageOut, &WorldOut) -> R,
     ) -> R {
+        let (c, truth) = self.world_ctx(exo, x, &w);
+        let (obs, ctrl) = Self::blocks(x);
+        let tau_d_hat = self.observer.estimate(&obs, &c.nu);
+        let out = self.controller.evaluate(&c, &ctrl, &tau_d_hat);
+        let d = drive(&out.tau);
+        let (nu_dot, cd_true, tau_do) = self.world_plant(exo, &truth, &c, w.current, &d, dx);
+        self.put_blocks(dx, &obs, &c.nu, &c.cd, &d.observer, &out.dx);
+        // The disturbance that closes the nominal model with the observer's τ at the true υ:
+        // in still water with the nominal coefficients, eq 4's closed form.
+        let tau_d = if w.current.is_none() && self.plant.true_model.is_none() {
+            if d.observer == d.plant {
+                self.plant.total_disturbance(&d.plant, &tau_do)
+            } else {
+                (d.plant + tau_do) / (1.0 + self.plant.mu) - d.observer
+            }
+        } else {
+            c.nominal.m.component_mul(&nu_dot) + cd_true - d.observer
+        };
+        then(
+            &StageOut { tau: d.plant, tau_law: out.tau, tau_d, tau_d_hat, signals: &out.signals },
+            &WorldOut { eta_m: c.eta, nu_m: c.nu, drive: d },
+        )
+    }
+
+    /// `x'` on the world path at a stage whose drive `d` is held (sampled control, or an
+    /// actuator's state held over the step): the law's `τ` is not formed.
+    #[inline(always)]
+    pub fn derivative_world_held(&self, exo: &Exo, x: &StateVec<N>, w: WorldIn, d: &Drive) -> StateVec<N> {
+        let mut dx = StateVec::<N>::zeros();
+        let (c, truth) = self.world_ctx(exo, x, &w);
+        let (obs, ctrl) = Self::blocks(x);
+        self.world_plant(exo, &truth, &c, w.current, d, &mut dx);
+        self.put_blocks(&mut dx, &obs, &c.nu, &c.cd, &d.observer, &self.controller.derivative(&c, &ctrl));
+        dx
+    }
+
+    /// The blocks' stage context on the world path (at the measured `η`, `υ` of `w.meas`),
+    /// and the true state the plant moves with.
+    #[inline(always)]
+    fn world_ctx<'a>(&'a self, exo: &'a Exo, x: &StateVec<N>, w: &WorldIn) -> (StageCtx<'a>, Truth) {
         let eta = v3(x, ETA);
         let nu = v3(x, NU);
         let j = Rotation::new(eta.z);
@@ -281,41 +347,48 @@ impl<O: Observer, C: Controller, const N: usize> ClosedLoop<O, C, N> {
             Meas::Held { eta, nu, j, cd } => (*eta, *nu, *j, *cd),
         };
         let c = StageCtx { eta: eta_m, nu: nu_m, j: j_m, cd: cd_m, reference: &exo.reference, nominal: n };
-        let (obs, ctrl) = Self::blocks(x);
-        let tau_d_hat = self.observer.estimate(&obs, &nu_m);
-        let out = self.controller.evaluate(&c, &ctrl, &tau_d_hat);
-        let d = drive(&out.tau);
-        put(dx, ETA, &j.apply(&nu));
+        (c, Truth { nu, j, exact })
+    }
+
+    /// `τ_do` of the step (scaled, with any push, in the body frame at the true heading `j`).
+    #[inline(always)]
+    fn tau_do(&self, exo: &Exo, j: &Rotation) -> V3 {
         let mut tau_do = exo.tau_do * self.disturbance_scale;
         if let Some(f) = &self.push {
             tau_do += j.apply_t(f);
         }
-        let cd_true = if exact { cd_m } else { n.coriolis(&nu) + n.damping(&nu) };
-        let nu_dot = self.plant.nu_dot_world(&nu, &j, w.current, &d.plant, &tau_do, Some(&cd_true));
-        put(dx, NU, &nu_dot);
-        let dobs = self.observer.derivative(&obs, &nu_m, &cd_m, &d.observer);
-        for (k, v) in dobs.iter().enumerate().take(O::DIM / 3) {
-            put(dx, OBS + 3 * k, v);
-        }
-        for (k, v) in out.dx.iter().enumerate().take(C::DIM / 3) {
-            put(dx, Self::CTRL + 3 * k, v);
-        }
-        // The disturbance that closes the nominal model with the observer's τ at the true υ:
-        // in still water with the nominal coefficients, eq 4's closed form.
-        let tau_d = if w.current.is_none() && self.plant.true_model.is_none() {
-            if d.observer == d.plant {
-                self.plant.total_disturbance(&d.plant, &tau_do)
-            } else {
-                (d.plant + tau_do) / (1.0 + self.plant.mu) - d.observer
-            }
-        } else {
-            n.m.component_mul(&nu_dot) + cd_true - d.observer
-        };
-        then(
-            &StageOut { tau: d.plant, tau_law: out.tau, tau_d, tau_d_hat, signals: &out.signals },
-            &WorldOut { eta_m, nu_m, drive: d },
-        )
+        tau_do
     }
+
+    /// The plant's `η'` and `υ'` into `dx` on the world path, driven by `d.plant`; returns
+    /// `υ'`, the nominal `Ĉ(υ)υ + D̂(υ)υ` at the true `υ`, and `τ_do`.
+    #[inline(always)]
+    fn world_plant(
+        &self,
+        exo: &Exo,
+        t: &Truth,
+        c: &StageCtx,
+        current: Option<&V3>,
+        d: &Drive,
+        dx: &mut StateVec<N>,
+    ) -> (V3, V3, V3) {
+        put(dx, ETA, &t.j.apply(&t.nu));
+        let tau_do = self.tau_do(exo, &t.j);
+        let n = c.nominal;
+        let cd_true = if t.exact { c.cd } else { n.coriolis(&t.nu) + n.damping(&t.nu) };
+        let nu_dot = self.plant.nu_dot_world(&t.nu, &t.j, current, &d.plant, &tau_do, Some(&cd_true));
+        put(dx, NU, &nu_dot);
+        (nu_dot, cd_true, tau_do)
+    }
+}
+
+/// The true state a world-path stage moves the plant with: `υ`, `J(ψ)`, and whether the
+/// blocks read it exactly.
+#[derive(Clone, Copy)]
+struct Truth {
+    nu: V3,
+    j: Rotation,
+    exact: bool,
 }
 
 // Here rather than beside eq 31 in control/bsmc.rs: it integrates the closed loop, which sits
@@ -372,5 +445,51 @@ mod tests {
         assert!(checked > 100);
         assert!(scale > 0.01, "the test must exercise a moving virtual control");
         assert!(worst < 1e-6, "|FD − analytic| = {worst}");
+    }
+
+    /// A sampled control's later RK4 stages skip the law's `τ` (`derivative` with `held`): the
+    /// derivative must be, bit for bit, what the full evaluation with the held `τ` gives, for
+    /// both controllers (and both readings of eq 20), along a trajectory whose errors go from
+    /// the initial offset to the steady state (so `tanh`'s every branch and eq 20's switch are
+    /// crossed).
+    #[test]
+    fn held_stages_skip_the_law_and_give_the_same_bits() {
+        use crate::control::{CfBsmc, CfBsmcGains, Compensation};
+        use crate::observer::{Ftdo, FtdoGains};
+        fn check<O: Observer, C: Controller, const N: usize>(sys: &ClosedLoop<O, C, N>) {
+            let reference = Reference::paper();
+            let dist = DisturbanceSignal::new(&Disturbance::paper(1.0));
+            let exo = |t: f64| Exo { reference: reference.sample(t), tau_do: dist.at(t) };
+            let h = 1e-3;
+            let mut x = sys.initial_state(&V3::new(1.8, 0.2, 0.3), &V3::zeros(), &exo(0.0));
+            let mut held = V3::zeros();
+            for k in 0..20_000u64 {
+                let t = k as f64 * h;
+                let e = exo(t);
+                let mut full = StateVec::<N>::zeros();
+                let law = sys.eval_with(&e, &x, None, &mut full, |o| o.tau_law);
+                if k % 10 == 0 {
+                    held = law;
+                }
+                let mut want = StateVec::<N>::zeros();
+                sys.eval_with(&e, &x, Some(&held), &mut want, |_| ());
+                let got = sys.derivative(&e, &x, Some(&held));
+                let bits = |v: &StateVec<N>| v.iter().map(|c| c.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "step {k}");
+                x = rk4(&x, &want, h, |st, xs| {
+                    sys.derivative(&exo(t + if st == Stage::Mid { h / 2.0 } else { h }), xs, Some(&held))
+                });
+            }
+        }
+        let nominal = Nominal::new(&VehicleParams::default());
+        let plant = || Plant::new(nominal.clone(), 0.1);
+        let ftdo = || Ftdo::new(&FtdoGains::default(), &nominal);
+        for compensation in [Compensation::Literal, Compensation::Active] {
+            let g = CfBsmcGains { compensation, ..CfBsmcGains::default() };
+            let sys: ClosedLoop<_, _, 24> = ClosedLoop::new(plant(), ftdo(), CfBsmc::new(&g, &nominal));
+            check(&sys);
+        }
+        let sys: ClosedLoop<_, _, 15> = ClosedLoop::new(plant(), ftdo(), Bsmc::new(&BsmcGains::default(), &nominal));
+        check(&sys);
     }
 }
