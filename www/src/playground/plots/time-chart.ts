@@ -30,8 +30,11 @@ export class TimeChart {
   private xs: Float64Array = new Float64Array(0);
   private ys: (number | null)[][] = [];
   private ghostYs: (number | null)[][] = [];
-  private dec: Decimator[] = [];
-  private ghostDec: Decimator[] = [];
+  /**
+   * Each series' decimation, by its sample array: when a run finishes, the run before it
+   * becomes the faint one behind, and its columns are reused as they are, not recomputed.
+   */
+  private decs = new Map<ArrayLike<number>, Decimator>();
   private xsKey = '';
   /** The y range set by zooming this plot, or null (fit the data). */
   yZoom: [number, number] | null = null;
@@ -82,16 +85,19 @@ export class TimeChart {
       this.xsKey = xsKey;
     }
     const f = this.f;
-    const fill = (list: SeriesDef[], decs: Decimator[], bufs: (number | null)[][]) => {
-      decs.length = bufs.length = list.length;
+    const decs = new Map<ArrayLike<number>, Decimator>();
+    const fill = (list: SeriesDef[], bufs: (number | null)[][]) => {
+      bufs.length = list.length;
       for (const [k, d] of list.entries()) {
-        decs[k] ??= new Decimator();
-        bufs[k] = decs[k].update(d.source, cols, f);
+        const dec = decs.get(d.source.y) ?? this.decs.get(d.source.y) ?? new Decimator();
+        decs.set(d.source.y, dec);
+        bufs[k] = dec.update(d.source, cols, f);
       }
       return bufs;
     };
-    const ys = fill(this.main, this.dec, this.ys);
-    fill(this.ghosts, this.ghostDec, this.ghostYs);
+    const ys = fill(this.main, this.ys);
+    fill(this.ghosts, this.ghostYs);
+    this.decs = decs;
     const edges = this.bands.flatMap((b) => envelope(b, cols.x0, cols.x1, cols.n, this.spec.log));
     const y = this.yZoom ?? this.autoRange([...ys, ...this.ghostYs, ...edges]);
     this.shownY = y;
