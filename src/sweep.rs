@@ -1,6 +1,7 @@
-//! Parameter sweeps: the paper's claim 5 (robustness) as a map over one or two parameters.
+//! Parameter sweeps: the paper's claim 5 (robustness) as a map over one or two parameters, and
+//! Monte Carlo replications of each map point as a third axis (`seed`).
 //!
-//! A [`SweepSpec`] is a base scenario, one or two axes — each names a parameter by its config
+//! A [`SweepSpec`] is a base scenario, one to three axes — each names a parameter by its config
 //! path (`plant.model_error`, `disturbance.scale`, `loops[0].controller.k2`, `loops[*].observer.k1[2]`)
 //! with a list, linspace or logspace of values — the loops to run and the metric groups to
 //! keep. Each grid point runs metrics-only and records its status. Points are independent and
@@ -45,7 +46,8 @@ pub use crate::limits::MAX_POINTS;
 pub struct SweepSpec {
     /// The scenario every grid point starts from.
     pub base: Scenario,
-    /// One or two axes; the first varies slowest.
+    /// One to three axes (a map's two parameters, and `seed` for replications of each point);
+    /// the first varies slowest.
     pub axes: Vec<Axis>,
     /// Ids of the base's loops to run (default: all).
     #[serde(default)]
@@ -249,11 +251,11 @@ fn err(path: impl Into<String>, message: impl Into<String>) -> ConfigError {
     ConfigError { path: path.into(), message: message.into() }
 }
 
-/// The grid's size and each axis's values: one or two axes, at most [`MAX_POINTS`] points
+/// The grid's size and each axis's values: one to three axes, at most [`MAX_POINTS`] points
 /// (counted before any value is generated).
 fn grid(spec: &SweepSpec) -> Result<(usize, Vec<Vec<f64>>), ConfigError> {
-    if spec.axes.is_empty() || spec.axes.len() > 2 {
-        return Err(err("axes", format!("must list one or two axes, got {}", spec.axes.len())));
+    if spec.axes.is_empty() || spec.axes.len() > 3 {
+        return Err(err("axes", format!("must list one to three axes, got {}", spec.axes.len())));
     }
     let mut points: u64 = 1;
     for (k, a) in spec.axes.iter().enumerate() {
@@ -329,10 +331,10 @@ impl Sweep {
     /// As [`Sweep::new`], calling `progress(done, total)` after each scenario validated (for a
     /// progress bar: a 1000 × 1000 grid takes 2000 validations).
     ///
-    /// Each axis value is validated once, with the other axis at its first value: every
+    /// Each axis value is validated once, with the other axes at their first values: every
     /// field's check depends on that field alone except those under
     /// [`COMBINED_CHECKS`], so when at most one axis touches
-    /// those, a point is valid exactly when each of its axis values is. When both axes touch
+    /// those, a point is valid exactly when each of its axis values is. When two axes touch
     /// them (e.g. `dt` against `t_end`), each axis value's fields are still checked once and
     /// each point only the integrator's combined checks (see `validate_combined`). Points run metrics-only, so
     /// the recorder's memory limit does not apply.
@@ -379,9 +381,9 @@ impl Sweep {
         Ok(())
     }
 
-    /// Both axes touch fields whose checks combine ([`COMBINED_CHECKS`]; for a sweep, which
+    /// Two or more axes touch fields whose checks combine ([`COMBINED_CHECKS`]; for a sweep, which
     /// records nothing, only the integrator's): each axis value's fields are checked once (the
-    /// other axis at its first value, combined checks off), and every point only the integrator's
+    /// other axes at their first values, combined checks off), and every point only the integrator's
     /// combined checks, on the integrator section alone (microseconds, where a whole scenario
     /// takes ~0.1 ms: 10⁶ points in seconds, not minutes). The first point, in grid order, that
     /// either pass refuses is then validated whole, so the error is the one per-point validation
@@ -421,9 +423,11 @@ impl Sweep {
             serde_path_to_error::deserialize::<_, config::IntegratorConfig>(&j)
                 .is_ok_and(|ig| crate::validate::integrator_combined_errors(&ig).is_empty())
         };
-        let stride = lens[1];
+        // Row-major: axis k's value at point i is i / strides[k] % lens[k].
+        let strides: Vec<usize> = (0..lens.len()).map(|k| lens[k + 1..].iter().product()).collect();
         for i in 0..points {
-            let ok = field_ok[0][i / stride] && field_ok[1][i % stride] && integrator_ok(&self.point(i));
+            let fields = (0..lens.len()).all(|k| field_ok[k][i / strides[k] % lens[k]]);
+            let ok = fields && integrator_ok(&self.point(i));
             if !ok {
                 // Whole, for the message; should the two passes be stricter than it, go on.
                 self.scenario(i)?;
@@ -714,6 +718,6 @@ mod tests {
         let mut sp = spec(vec![axis("plant.model_error", vec![0.1])]);
         sp.metrics = Some(vec!["speed".into()]);
         assert!(Sweep::new(sp).unwrap_err().to_string().starts_with("metrics[0]: unknown metric \"speed\""));
-        assert_eq!(Sweep::new(spec(vec![])).unwrap_err().to_string(), "axes: must list one or two axes, got 0");
+        assert_eq!(Sweep::new(spec(vec![])).unwrap_err().to_string(), "axes: must list one to three axes, got 0");
     }
 }

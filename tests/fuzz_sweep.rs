@@ -80,7 +80,7 @@ fn spec() -> impl Strategy<Value = Value> {
     let groups = prop::sample::select(vec!["iae", "kappa1", "est_max_ss", "settle_time", "speed"]);
     (
         base,
-        (prop::collection::vec(axis, 3), prop_oneof![1 => Just(0usize), 6 => 1usize..3, 1 => Just(3usize)]).prop_map(
+        (prop::collection::vec(axis, 4), prop_oneof![1 => Just(0usize), 6 => 1usize..4, 1 => Just(4usize)]).prop_map(
             |(mut axes, n)| {
                 axes.truncate(n);
                 axes
@@ -133,12 +133,12 @@ fn sweep_specs_never_panic_and_validate_exactly() {
                 let last = sw.len() - 1;
                 prop_assert!(sw.scenario(last).is_ok());
                 prop_assert!(sw.scenario(sw.len()).is_err());
-            } else if (1..=2).contains(&counts.len()) && size.is_none_or(|s| s > MAX_POINTS as u64) {
+            } else if (1..=3).contains(&counts.len()) && size.is_none_or(|s| s > MAX_POINTS as u64) {
                 prop_assert!(result.as_ref().unwrap_err().to_string().contains("at most 1000000"));
             }
             // The oracle, on small well-formed grids: one spec per point.
             let axes: Option<Vec<Vec<f64>>> = spec.axes.iter().map(|a| a.values.values().ok()).collect();
-            let Some(axes) = axes.filter(|a| (1..=2).contains(&a.len()) && size.is_some_and(|s| s <= 6)) else {
+            let Some(axes) = axes.filter(|a| (1..=3).contains(&a.len()) && size.is_some_and(|s| s <= 6)) else {
                 return Ok(());
             };
             oracle.fetch_add(1, Ordering::Relaxed);
@@ -186,7 +186,8 @@ fn axis_validation_is_exact_where_checks_combine() {
         json!({"path": path, "values": {"list": v}})
     };
     let axis = (0..pools.len(), prop::collection::vec(any::<usize>(), 1..4)).prop_map(pick);
-    let strategy = prop::collection::vec(axis, 1..3);
+    // Up to three axes: a map's two and a third (a seed axis, or a third combined field).
+    let strategy = prop::collection::vec(axis, 1..4);
     let (count, valid) = (AtomicU64::new(0), AtomicU64::new(0));
     runner()
         .run(&strategy, |axes| {

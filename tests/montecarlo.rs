@@ -115,3 +115,56 @@ fn seeded_studies_repeat_at_any_split_and_summarise_their_rows() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("holds 9 rows; the sweep has 36"), "{}", stderr(&o));
 }
+
+/// The rows (as CSV lines) and the summary lines over `seed` of a sweep spec, through the library.
+fn rows_and_summary(spec: serde_json::Value) -> (Vec<String>, Vec<String>) {
+    use rov_sim::sweep::{self, summary};
+    let sw = sweep::Sweep::new(sweep::spec_from_value(spec).unwrap()).unwrap();
+    let lines: Vec<String> = (0..sw.len()).flat_map(|i| sw.run_point(i)).map(|r| sw.csv_line(&r)).collect();
+    let csv = format!("{}\n{}\n", sw.csv_header(), lines.join("\n"));
+    let opts = summary::SummaryOptions { over: "seed".into(), band: [0.05; 3] };
+    let text = summary::summarize(&sw, csv.as_bytes(), &opts).unwrap();
+    (lines, text.lines().map(String::from).collect())
+}
+
+/// `line` without its fields `drop` (indices into its comma-separated fields).
+fn without(line: &str, drop: &[usize]) -> String {
+    let kept: Vec<&str> = line.split(',').enumerate().filter(|(k, _)| !drop.contains(k)).map(|(_, f)| f).collect();
+    kept.join(",")
+}
+
+/// A two-parameter map with seeds per cell (the page's Monte Carlo map) is a sweep of three
+/// axes, `seed` last. Each of its cells is the study of that cell alone: at a = a_j its rows and
+/// its summary lines are those of the one-parameter study (σ × seed) on the base with a = a_j,
+/// byte for byte once the a column (and the grid index) is set aside; every cell runs the same
+/// seeds.
+#[test]
+fn a_map_with_seeds_per_cell_summarises_each_cell_as_its_own_study() {
+    let mut base = Scenario::real_case(1);
+    base.integrator.dt = 0.002;
+    base.integrator.t_end = 2.0;
+    base.dispersion.initial_eta = [0.05, 0.05, 0.02];
+    let base = serde_json::to_value(base).unwrap();
+    let sigma = serde_json::json!({"path": "sensors.nu.sigma[0]", "values": {"list": [1e-4, 1e-2]}});
+    let seed = serde_json::json!({"path": "seed", "values": {"linspace": {"start": 1, "stop": 3, "num": 3}}});
+    let scale = serde_json::json!({"path": "disturbance.scale", "values": {"list": [0.5, 2.0]}});
+    let (rows, summary) = rows_and_summary(serde_json::json!({"base": base, "axes": [sigma, scale, seed]}));
+    assert_eq!(rows.len(), 2 * 2 * 3 * 3, "2 × 2 cells × 3 seeds × 3 loops");
+    assert_eq!(summary.len(), 1 + 2 * 2 * 3, "a header and a line per cell and loop");
+    assert!(summary[0].starts_with("sensors.nu.sigma[0],disturbance.scale,loop,runs,diverged,within_band,"));
+    for a in ["0.5", "2.0"] {
+        let mut one = base.clone();
+        one["disturbance"]["scale"] = serde_json::json!(a.parse::<f64>().unwrap());
+        let (rows1, summary1) = rows_and_summary(serde_json::json!({"base": one, "axes": [sigma, seed]}));
+        // Rows: index, σ, a, seed, …; the one-parameter study's: index, σ, seed, ….
+        let cell: Vec<String> =
+            rows.iter().filter(|l| l.split(',').nth(2) == Some(a)).map(|l| without(l, &[0, 2])).collect();
+        assert_eq!(cell, rows1.iter().map(|l| without(l, &[0])).collect::<Vec<_>>(), "rows at a = {a}");
+        let lines: Vec<String> =
+            summary[1..].iter().filter(|l| l.split(',').nth(1) == Some(a)).map(|l| without(l, &[1])).collect();
+        assert_eq!(lines, summary1[1..], "summary at a = {a}");
+    }
+    // Every cell's runs are seeds 1, 2, 3 in that order (three loops each).
+    let seeds: Vec<&str> = rows.iter().map(|l| l.split(',').nth(3).unwrap()).collect();
+    assert!(seeds.chunks(9).all(|c| c == ["1.0", "1.0", "1.0", "2.0", "2.0", "2.0", "3.0", "3.0", "3.0"]), "{seeds:?}");
+}
