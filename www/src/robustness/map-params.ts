@@ -110,6 +110,20 @@ export function paramChoices(base: Scenario): ParamChoice[] {
   }
   for (const f of INTEGRATOR.filter((f) => f.key === 'dt'))
     add(fromField(f, `integrator.${f.key}`, `integrator ${f.label}`, 'integrator', base));
+  const ig = base.integrator;
+  const period = INTEGRATOR.find((f) => f.key === 'control_period');
+  // The control rate, when the base has one (a sweep sets numbers, not "continuous"): multiples
+  // of dt from dt to 41 dt, whole multiples at 3, 5, 6, 9, 11, 21 or 41 points.
+  if (period && typeof ig.control_period === 'number')
+    out.push({
+      path: 'integrator.control_period',
+      label: `integrator ${period.label}`,
+      unit: 's',
+      group: 'integrator',
+      start: ig.dt,
+      stop: Number((41 * ig.dt).toPrecision(12)),
+      spacing: 'lin',
+    });
   out.push(...worldChoices(base));
   const seen = new Map<string, { f: Field; n: number; part: string }>();
   base.loops.forEach((loop, i) => {
