@@ -4,7 +4,7 @@
 import { clear, h, lineSample, nextId } from '../shared/dom';
 import { loopStyle } from '../shared/format';
 import { METRICS, describePath, metricGroup, paramChoices, unitText, type ParamChoice } from './map-params';
-import type { AxisSetting, MapSettings } from './map-settings';
+import { parseBand, type AxisSetting, type MapSettings } from './map-settings';
 import { CONTROLLER_LABEL, OBSERVER_LABEL, parseNumber } from '../shared/params';
 import type { Base } from './robustness';
 
@@ -28,6 +28,7 @@ export class MapForm {
   choices: ParamChoice[] = [];
   private settings!: MapSettings;
   private axisInputs: AxisInputs[] = [];
+  private seeds: HTMLInputElement | null = null;
 
   constructor(
     private form: HTMLFormElement,
@@ -46,6 +47,7 @@ export class MapForm {
     this.form.append(
       this.axisFieldset(0, 'Horizontal axis — parameter 1', this.settings.x),
       this.axisFieldset(1, 'Vertical axis — parameter 2', this.settings.y),
+      this.seedsFieldset(),
       this.loopsFieldset(b),
       this.displayFieldset(),
     );
@@ -172,6 +174,38 @@ export class MapForm {
     spacing.addEventListener('change', () => this.readForm());
   }
 
+  /** Seeds per cell: N > 1 runs every cell over N seeds (a last axis, `seed`). */
+  private seedsFieldset(): HTMLElement {
+    const s = this.settings;
+    const seeds = h('input', {
+      type: 'text',
+      inputmode: 'numeric',
+      id: nextId('mn'),
+      'data-map': 'seeds',
+      value: String(s.seeds),
+      spellcheck: 'false',
+      autocomplete: 'off',
+    });
+    this.seeds = seeds;
+    const read = (now: boolean) => {
+      s.seeds = parseNumber(seeds.value);
+      this.on.changed('spec', now);
+    };
+    seeds.addEventListener('input', () => read(false));
+    seeds.addEventListener('keydown', (e) => e.key === 'Enter' && read(true));
+    return h(
+      'fieldset',
+      { class: 'map-seeds' },
+      h('legend', {}, 'Seeds per cell (Monte Carlo)'),
+      h('div', { class: 'field' }, h('label', { for: seeds.id }, 'seeds per cell N'), seeds),
+      h(
+        'small',
+        { class: 'hint' },
+        'N > 1: each cell runs seeds s … s + N − 1 (s: the base’s seed), the same in every cell and loop, and shows the median of its runs, or their share within the band.',
+      ),
+    );
+  }
+
   private loopsFieldset(b: Base): HTMLElement {
     const chosen = this.settings.loops ?? b.running;
     const box = h('fieldset', { class: 'map-loops' }, h('legend', {}, 'Loops (one heatmap each)'));
@@ -272,7 +306,33 @@ export class MapForm {
       field('DOF', dof),
       field('colour scale', scale),
       field('colour scale type', color),
+      this.bandField(),
     );
+  }
+
+  /** The success band (display only): kept in the settings only when it reads as one. */
+  private bandField(): HTMLElement {
+    const s = this.settings;
+    const same = s.band.every((b) => b === s.band[0]);
+    const band = h('input', {
+      type: 'text',
+      id: nextId('mb'),
+      'data-map': 'band',
+      value: same ? String(s.band[0]) : s.band.join(', '),
+      spellcheck: 'false',
+      autocomplete: 'off',
+    });
+    const why = h('small', { class: 'hint error', id: nextId('mbe'), 'aria-live': 'polite' });
+    band.setAttribute('aria-describedby', why.id);
+    band.addEventListener('input', () => {
+      const b = parseBand(band.value);
+      why.textContent = typeof b === 'string' ? b : '';
+      band.setAttribute('aria-invalid', String(typeof b === 'string'));
+      if (typeof b === 'string') return;
+      s.band = b;
+      this.on.changed('display', true);
+    });
+    return h('div', { class: 'field' }, h('label', { for: band.id }, 'band x, y, ψ (m, m, rad)'), band, why);
   }
 
   /** Unit labels and the parameter selects follow the paths typed. */
@@ -305,6 +365,8 @@ export class MapForm {
   markInvalid(message: string | null): void {
     for (const a of this.axisInputs)
       for (const el of [a.path, a.start, a.stop, a.num]) el.removeAttribute('aria-invalid');
+    if (message?.startsWith('seeds per cell')) this.seeds?.setAttribute('aria-invalid', 'true');
+    else this.seeds?.removeAttribute('aria-invalid');
     const m = message ? /^axes\[(\d)\]\.(path|values)/.exec(message) : null;
     const a = m ? this.axisInputs[Number(m[1])] : undefined;
     if (a && m)

@@ -183,6 +183,8 @@ const FORCE = ['surge (u)', 'sway (v)', 'yaw (r)'];
 const XYP = ['x', 'y', 'psi'];
 const UVR = ['u', 'v', 'r'];
 const NO_OBS = 'the loop has no observer, or the run ended before the steady-state window';
+/** The metric menu's entry for the success share (`within_band` in the summary). */
+export const SHARE = 'within_band';
 
 export const METRICS: MetricGroup[] = [
   {
@@ -288,6 +290,15 @@ export const METRICS: MetricGroup[] = [
     dofs: null,
     suffixes: [''],
     missing: 'eq 26 applies to the proposed controller only',
+  },
+  {
+    // Not a column: each cell's runs that finished within the band (montecarlo.ts), as `rov-sim summary`.
+    group: SHARE,
+    label: 'share of runs within the band (seeds per cell)',
+    units: ['%'],
+    dofs: null,
+    suffixes: [''],
+    missing: '',
   },
 ];
 

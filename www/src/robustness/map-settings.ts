@@ -3,6 +3,7 @@
 // throws a readable reason otherwise (the page then shows it and uses the defaults).
 import type { Scenario, SweepSpec } from '../../pkg/rov_sim.js';
 import { METRICS, type Spacing } from './map-params';
+import type { Band } from './montecarlo';
 
 export interface AxisSetting {
   path: string;
@@ -24,7 +25,14 @@ export interface MapSettings {
   /** One colour scale for all maps, or one per loop. */
   scale: 'shared' | 'loop';
   color: 'log' | 'lin';
+  /** Seeds per cell, N ≥ 1 (or the text typed): N > 1 adds a last axis, `seed`. */
+  seeds: number | string;
+  /** A run succeeds when every largest steady-state |e| is within this (m, m, rad). */
+  band: Band;
 }
+
+/** At most this many seeds per cell: the largest grid (src/limits.rs MAX_POINTS). */
+export const MAX_SEEDS = 1_000_000;
 
 export const DEFAULT_MAP: MapSettings = {
   x: { path: 'plant.model_error', spacing: 'lin', start: 0, stop: 1, num: 21 },
@@ -34,21 +42,47 @@ export const DEFAULT_MAP: MapSettings = {
   dof: 0,
   scale: 'shared',
   color: 'log',
+  seeds: 1,
+  // `rov-sim summary`'s default band.
+  band: [0.05, 0.05, 0.05],
 };
 
 export const cloneMap = (m: MapSettings): MapSettings => structuredClone(m);
 
-/** The sweep spec for the core (and for `rov-sim sweep --spec`): every metric is kept, so the shown one can change without a re-run. */
+/**
+ * The sweep spec for the core (and for `rov-sim sweep --spec`): every metric is kept, so the
+ * shown one can change without a re-run. N > 1 seeds per cell add the axis `seed` last: seeds
+ * s … s + N − 1 from the base's seed s, the same in every cell and loop (common random numbers).
+ */
 export function buildSpec(m: MapSettings, base: Scenario, running: string[]): SweepSpec {
   const axis = (a: AxisSetting) => ({
     path: a.path,
     values: { [a.spacing === 'log' ? 'logspace' : 'linspace']: { start: a.start, stop: a.stop, num: a.num } },
   });
-  return {
-    base,
-    axes: [m.x, ...(m.y ? [m.y] : [])].map(axis) as SweepSpec['axes'],
-    loops: m.loops ?? running,
-  };
+  const axes = [m.x, ...(m.y ? [m.y] : [])].map(axis);
+  const n = seedsOf(m);
+  const s = base.seed ?? 0;
+  if (typeof n === 'number' && n > 1)
+    axes.push({ path: 'seed', values: { linspace: { start: s, stop: s + n - 1, num: n } } });
+  return { base, axes: axes as SweepSpec['axes'], loops: m.loops ?? running };
+}
+
+/** Seeds per cell, or what is wrong with the setting (naming it and its range). */
+export function seedsOf(m: MapSettings): number | string {
+  const n = m.seeds;
+  if (typeof n === 'number' && Number.isInteger(n) && n >= 1 && n <= MAX_SEEDS) {
+    if (n > 1 && [m.x, m.y].some((a) => a?.path === 'seed')) return 'seeds per cell: must be 1 when an axis is seed';
+    return n;
+  }
+  return `seeds per cell: must be a whole number from 1 to ${MAX_SEEDS}, got ${n === '' ? 'nothing' : n}`;
+}
+
+/** A band typed as one number (x, y and ψ alike) or three, each finite and > 0; else the message. */
+export function parseBand(text: string): Band | string {
+  const v = text.split(',').map((t) => (t.trim() ? Number(t) : Number.NaN));
+  if ((v.length === 1 || v.length === 3) && v.every((x) => Number.isFinite(x) && x > 0))
+    return (v.length === 1 ? [v[0], v[0], v[0]] : v) as Band;
+  return `band: one number or three (m, m, rad), each > 0, got "${text.slice(0, 40)}"`;
 }
 
 /**
@@ -106,6 +140,8 @@ export function compactMap(m: MapSettings): unknown {
   if (m.dof !== DEFAULT_MAP.dof) o.d = m.dof;
   if (m.scale !== DEFAULT_MAP.scale) o.s = m.scale;
   if (m.color !== DEFAULT_MAP.color) o.c = m.color;
+  if (m.seeds !== DEFAULT_MAP.seeds) o.n = m.seeds;
+  if (String(m.band) !== String(DEFAULT_MAP.band)) o.b = m.band;
   return o;
 }
 
@@ -145,7 +181,7 @@ export function parseMap(v: unknown): MapSettings {
   if (typeof v !== 'object' || v === null || Array.isArray(v) || Object.getPrototypeOf(v) !== Object.prototype)
     bad('it is not an object');
   const o = v as Record<string, unknown>;
-  const unknown = Object.keys(o).filter((k) => !['x', 'y', 'l', 'm', 'd', 's', 'c'].includes(k));
+  const unknown = Object.keys(o).filter((k) => !['x', 'y', 'l', 'm', 'd', 's', 'c', 'n', 'b'].includes(k));
   if (unknown.length) bad(`unknown part "${unknown[0].slice(0, 20)}"`);
   const m = cloneMap(DEFAULT_MAP);
   m.x = parseAxis(o.x, 'the first axis');
@@ -175,6 +211,12 @@ export function parseMap(v: unknown): MapSettings {
   if (o.c !== undefined) {
     if (o.c !== 'log' && o.c !== 'lin') bad('the colour-scale type is malformed');
     m.color = o.c;
+  }
+  if (o.n !== undefined) m.seeds = scalar(o.n, 'the number of seeds per cell');
+  if (o.b !== undefined) {
+    const b = Array.isArray(o.b) && o.b.length === 3 ? parseBand(o.b.join(',')) : '';
+    if (typeof b === 'string') bad('the band is malformed');
+    m.band = b;
   }
   return m;
 }

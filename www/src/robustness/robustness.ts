@@ -11,7 +11,8 @@ import { download } from '../shared/export';
 import { fmt } from '../shared/format';
 import { MapForm } from './map-form';
 import { describePath } from './map-params';
-import { DEFAULT_MAP, buildSpec, cloneMap, sameBase, type MapSettings } from './map-settings';
+import { DEFAULT_MAP, buildSpec, cloneMap, sameBase, seedsOf, type MapSettings } from './map-settings';
+import { summaryCsv } from './montecarlo';
 import { MapSet, fmtDuration, type MapRun } from './maps';
 import { errorText } from '../shared/error-text';
 
@@ -80,6 +81,7 @@ export class Robustness {
   private cancelBtn = byId<HTMLButtonElement>('map-cancel');
   private csvBtn = byId<HTMLButtonElement>('map-csv');
   private specBtn = byId<HTMLButtonElement>('map-spec');
+  private mcBtn = byId<HTMLButtonElement>('map-mc-csv');
   private mapsEl = byId('maps');
 
   constructor(private host: RobustnessHost) {
@@ -95,6 +97,7 @@ export class Robustness {
     this.cancelBtn.addEventListener('click', () => this.cancel());
     this.csvBtn.addEventListener('click', () => this.exportCsv());
     this.specBtn.addEventListener('click', () => this.exportSpec());
+    this.mcBtn.addEventListener('click', () => this.exportSummary());
     let lastWidth = 0;
     new ResizeObserver(() => {
       const w = this.mapsEl.clientWidth;
@@ -161,15 +164,18 @@ export class Robustness {
   }
 
   private async validate(): Promise<void> {
+    const seeds = seedsOf(this.settings);
+    if (typeof seeds === 'string') {
+      this.refuse(seeds);
+      return;
+    }
     const { spec, base } = this.currentSpec();
     const key = JSON.stringify(spec);
     this.summary.textContent = 'Checking the settings…';
     const v = await this.planner.validate(spec);
     if (v === null) return; // a newer check is on its way
     if (!v.ok) {
-      this.lastValid = null;
-      this.showIssue(v.message);
-      this.summary.textContent = '';
+      this.refuse(v.message);
       return;
     }
     this.lastValid = { key, info: v };
@@ -182,8 +188,16 @@ export class Robustness {
     const rate = this.rate ?? played ?? GUESS_RATE;
     const secs = (v.size * loops * steps) / (rate * workers);
     const basis = this.rate ? '' : played ? ' (at the Playground’s last run’s speed)' : ' (a first guess)';
-    this.summary.textContent = `${dims} = ${v.size} point(s) × ${loops} loop(s) = ${v.size * loops} runs of ${fmt(base.config.integrator.t_end)} s (${steps.toLocaleString('en')} steps each); about ${fmtDuration(secs)} on ${workers} worker(s)${basis}.`;
+    const per = seeds > 1 ? ` (${seeds} seeds per cell)` : '';
+    this.summary.textContent = `${dims} = ${v.size} point(s)${per} × ${loops} loop(s) = ${v.size * loops} runs of ${fmt(base.config.integrator.t_end)} s (${steps.toLocaleString('en')} steps each); about ${fmtDuration(secs)} on ${workers} worker(s)${basis}.`;
     this.summary.dataset.estimateS = secs.toFixed(3);
+  }
+
+  /** Settings that cannot run: the message, and no estimate. */
+  private refuse(message: string): void {
+    this.lastValid = null;
+    this.showIssue(message);
+    this.summary.textContent = '';
   }
 
   private showIssue(message: string | null): void {
@@ -195,6 +209,12 @@ export class Robustness {
   // ---------------------------------------------------------------- running
 
   private start(): void {
+    const seeds = seedsOf(this.settings);
+    if (typeof seeds === 'string') {
+      this.showIssue(seeds);
+      this.setStatus('error', `The map could not run: ${seeds}`);
+      return;
+    }
     this.pool?.cancel();
     const { spec, base } = this.currentSpec();
     const key = JSON.stringify(spec);
@@ -211,7 +231,10 @@ export class Robustness {
       t0: performance.now(),
       wallMs: null,
       workers,
-      axes: spec.axes.map((a) => describePath(a.path, this.form.choices) ?? { label: a.path, unit: '?' }),
+      axes: spec.axes
+        .slice(0, seeds > 1 ? -1 : undefined)
+        .map((a) => describePath(a.path, this.form.choices) ?? { label: a.path, unit: '?' }),
+      seeds,
       state: 'starting',
     };
     const run = this.run;
@@ -219,6 +242,7 @@ export class Robustness {
     this.runBtn.disabled = true;
     this.cancelBtn.disabled = false;
     this.csvBtn.disabled = true;
+    this.mcBtn.disabled = true;
     this.updateStale();
     this.setStatus('running', `Starting ${workers} worker(s)…`);
     // Each event is ignored once another map has started.
@@ -278,6 +302,7 @@ export class Robustness {
     this.rate = (n * run.loops.length * steps) / (wallMs / 1000) / run.workers;
     this.finishButtons();
     this.csvBtn.disabled = false;
+    this.mcBtn.disabled = run.seeds < 2;
     const pps = n / (wallMs / 1000);
     this.setStatus(
       'finished',
@@ -409,6 +434,14 @@ export class Robustness {
     const text = this.csvText();
     const name = this.run?.state === 'cancelled' ? 'rov-sim_map-partial.csv' : 'rov-sim_map.csv';
     if (text) download(name, new Blob([text], { type: 'text/csv' }));
+  }
+
+  /** With seeds per cell: the summary over the seeds, as `rov-sim summary --band` writes it. */
+  private exportSummary(): void {
+    const run = this.run;
+    if (run?.state !== 'finished' || run.seeds < 2) return;
+    const text = summaryCsv(run, this.settings.band);
+    download('rov-sim_map-summary.csv', new Blob([text], { type: 'text/csv' }));
   }
 
   private exportSpec(): void {
