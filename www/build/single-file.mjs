@@ -34,8 +34,13 @@ const GLUE_URL = "new URL('rov_sim_bg.wasm', import.meta.url)";
  * the file is 367.9 KiB. The page's real-world
  * section, quick-strip sliders, measured signals, band over seeds and live mode add 10.2 KiB
  * (379.7 KiB with core e80a851, Dec 19 2026). Issue 27 restructures the modules (every view, ≤ 400 KiB).
+ * Issue 24.5's seeds per cell in the Robustness view (settings, the cells' share and statistics,
+ * the summary's CSV in the core's number form) and the core's third sweep axis take the file
+ * from 393 391 to 395 768 bytes (+2 377; on their own, gzip -9: the page's JavaScript +2 213,
+ * index.html +66, the core's .wasm +97; from main a126f7c, `cd www && npm run build`, Dec 20
+ * 2026), past the 394 240 of 385 KiB: 387 KiB holds it, below issue 27's 400 KiB.
  */
-export const BUDGET_GZIP = 385 * 1024;
+export const BUDGET_GZIP = 387 * 1024;
 export const OUT = 'rov-sim.html';
 /** Bytes of the wasm core, gzip-compressed as inlined (printed beside the file's size). */
 let wasmGzip = 0;
