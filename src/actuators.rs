@@ -144,13 +144,23 @@ impl Actuator {
     #[inline(always)]
     pub fn saturate(&self, tau_c: &V3) -> V3 {
         V3::new(
-            tau_c.x.clamp(self.lo.x, self.hi.x),
-            tau_c.y.clamp(self.lo.y, self.hi.y),
-            tau_c.z.clamp(self.lo.z, self.hi.z),
+            clamp(tau_c.x, self.lo.x, self.hi.x),
+            clamp(tau_c.y, self.lo.y, self.hi.y),
+            clamp(tau_c.z, self.lo.z, self.hi.z),
         )
     }
 
     /// Per DOF, whether `τ_c` lies outside the limits (the command saturates).
+    /// What the plant gets for the command `tau_c` this step (the actuator's state moved on
+    /// when it has dynamics), and which DOF the command saturates ([`Actuator::saturates`]).
+    #[inline(always)]
+    pub fn apply(&mut self, tau_c: &V3) -> (V3, [bool; 3]) {
+        let sat = self.saturates(tau_c);
+        let target = self.saturate(tau_c);
+        let plant = if self.dynamic { self.follow(&target) } else { target };
+        (plant, sat)
+    }
+
     pub fn saturates(&self, tau_c: &V3) -> [bool; 3] {
         std::array::from_fn(|i| tau_c[i] > self.hi[i] || tau_c[i] < self.lo[i])
     }
@@ -160,6 +170,12 @@ impl Actuator {
     #[inline]
     pub fn update(&mut self, tau_c: &V3) -> V3 {
         let target = self.saturate(tau_c);
+        self.follow(&target)
+    }
+
+    /// One step of the lag and the rate limit towards `target`, already saturated.
+    #[inline]
+    fn follow(&mut self, target: &V3) -> V3 {
         for i in 0..3 {
             let prev = self.tau[i];
             let mut next = match self.alpha[i] {
@@ -167,12 +183,27 @@ impl Actuator {
                 None => target[i],
             };
             if let Some(r) = self.step_rate[i] {
-                next = prev + (next - prev).clamp(-r, r);
+                next = prev + clamp(next - prev, -r, r);
             }
-            self.tau[i] = next.clamp(self.lo[i], self.hi[i]);
+            self.tau[i] = clamp(next, self.lo[i], self.hi[i]);
         }
         self.tau
     }
+}
+
+/// `f64::clamp` without its `min <= max` assertion (the bounds were checked once, when the
+/// scenario was validated): the same result for every `x`, NaN included, without a compare
+/// and a panic branch per bound on every step.
+#[inline(always)]
+fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    let mut y = x;
+    if y < lo {
+        y = lo;
+    }
+    if y > hi {
+        y = hi;
+    }
+    y
 }
 
 #[cfg(test)]

@@ -260,7 +260,10 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
         let t = k as f64 * self.dt;
         let x = &self.xs[self.cur];
         let lw = self.world.as_mut().expect("a world-path run has its world");
-        lw.enter(w, &closed_loop::eta(x), &closed_loop::nu(x), &self.sys.plant.nominal);
+        if w.sample {
+            // Everything the world holds changes only when a sample starts.
+            lw.enter(w, &closed_loop::eta(x), &closed_loop::nu(x), &self.sys.plant.nominal);
+        }
         let LoopWorld { actuator, observer_input, meas, current, cmd, .. } = &mut **lw;
         let sampled = self.control_every.is_some();
         let (held_cmd, input) = (*cmd, *observer_input);
@@ -271,12 +274,9 @@ impl<O: Observer + Send, C: Controller + Send, const N: usize> Run<O, C, N> {
             let c = if sampled && !w.sample { held_cmd } else { *law };
             let plant = match actuator.as_mut() {
                 Some(a) => {
-                    saturated = Some(a.saturates(&c));
-                    if a.is_dynamic() {
-                        a.update(&c)
-                    } else {
-                        a.saturate(&c)
-                    }
+                    let (plant, sat) = a.apply(&c);
+                    saturated = Some(sat);
+                    plant
                 }
                 None => c,
             };

@@ -186,14 +186,10 @@ impl LoopWorld {
         }
     }
 
-    /// Takes the world of the step starting at `t_k` with the true state `(η, υ)` there;
-    /// `nominal` is the model the blocks know.
+    /// Takes the world of a sample starting at `t_k` with the true state `(η, υ)` there;
+    /// `nominal` is the model the blocks know. Between samples nothing it holds changes.
     #[inline]
     pub fn enter(&mut self, w: &WorldStep, eta: &V3, nu: &V3, nominal: &Nominal) {
-        if !w.sample {
-            // Everything the world holds changes only when a sample starts.
-            return;
-        }
         self.current = w.current;
         match &mut self.delayed {
             Some((d, buf)) => {
