@@ -82,7 +82,7 @@ impl WorldSource {
 
     /// The world at the ends of steps `k..k + n`, i.e. at `t_{k+1} … t_{k+n}`, which must
     /// follow the last chunk (the samples are drawn in order). Only the steps where a sample
-    /// starts carry anything ([`WorldChunk::at`]): the others hold what the loops took at the
+    /// starts carry anything ([`WorldChunk::walk`]): the others hold what the loops took at the
     /// sample before, so they are not stored (a copy of the world per step cost 7 % of a
     /// realistic run's instructions).
     pub fn chunk(&mut self, k: u64, n: u64) -> WorldChunk<'_> {
