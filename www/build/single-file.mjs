@@ -39,8 +39,12 @@ const GLUE_URL = "new URL('rov_sim_bg.wasm', import.meta.url)";
  * from 393 391 to 395 768 bytes (+2 377; on their own, gzip -9: the page's JavaScript +2 213,
  * index.html +66, the core's .wasm +97; from main a126f7c, `cd www && npm run build`, Dec 20
  * 2026), past the 394 240 of 385 KiB: 387 KiB holds it, below issue 27's 400 KiB.
+ * The core's held stages (1592c74, 3826fda: between two control samples the RK4 stages skip the
+ * law's τ, a second stage function in each of the six observer × controller pairings, for
+ * 18.6 % fewer instructions per sampled step) take the file to 398 320 bytes (389.0 KiB, main
+ * 1ba41cb, `make site`, Dec 20 2026): 390 KiB holds it, below issue 27's 400 KiB.
  */
-export const BUDGET_GZIP = 387 * 1024;
+export const BUDGET_GZIP = 390 * 1024;
 export const OUT = 'rov-sim.html';
 /** Bytes of the wasm core, gzip-compressed as inlined (printed beside the file's size). */
 let wasmGzip = 0;
